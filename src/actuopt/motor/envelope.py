@@ -1,0 +1,147 @@
+"""Motor torque-speed envelope, on the motor side and through a gearbox.
+
+Motor side: ``|tau| <= Ts``, ``|w| <= S`` and the limit line ``tau <= b + m*w``
+(``m < 0``). Through a gear ratio ``g`` the joint sees ``|tau| <= g*Ts``,
+``|w| <= S/g`` and the voltage band ``g**2*m*w - g*b <= tau <= g**2*m*w + g*b``: the
+upper side limits motoring with positive torque, the lower side motoring with
+negative torque; braking is limited by saturation only.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+
+import numpy as np
+
+ENVELOPES = ("box", "line")
+LINE_SIDES = ("both", "upper", "lower")
+
+
+@dataclass(frozen=True)
+class Motor:
+    """Motor-side torque-speed envelope and rotor inertia (SI units)."""
+
+    saturation_torque: float
+    free_speed: float
+    line_intercept: float
+    line_slope: float
+    rotor_inertia: float
+    name: str = "custom"
+    source: str = ""
+    extra: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self):
+        for key in ("saturation_torque", "free_speed", "line_intercept"):
+            if not getattr(self, key) > 0:
+                raise ValueError(f"motor {key} must be positive, got {getattr(self, key)}")
+        if not self.line_slope < 0:
+            raise ValueError(f"motor line_slope must be negative, got {self.line_slope}")
+        if self.rotor_inertia < 0:
+            raise ValueError(f"motor rotor_inertia must be >= 0, got {self.rotor_inertia}")
+
+    @classmethod
+    def from_limits(cls, saturation_torque, free_speed, line_intercept, rotor_inertia,
+                    line_slope=None, **kw) -> "Motor":
+        """From the three constraints; by default the line passes through ``(S, 0)``."""
+        if line_slope is None:
+            line_slope = -line_intercept / free_speed
+        return cls(saturation_torque, free_speed, line_intercept, line_slope, rotor_inertia, **kw)
+
+    @classmethod
+    def from_electrical(cls, torque_constant, phase_resistance, bus_voltage,
+                        back_emf_constant, rotor_inertia, current_limit=None,
+                        saturation_torque=None, **kw) -> "Motor":
+        """From ``Kt``, ``R``, ``V``, ``Ke`` and a current limit (or saturation torque).
+
+        Stall torque at full voltage is ``Kt*V/R``; back-EMF takes ``Kt*Ke/R`` of torque
+        per rad/s; the free speed is ``V/Ke``.
+        """
+        if saturation_torque is None:
+            if current_limit is None:
+                raise ValueError("give current_limit or saturation_torque")
+            saturation_torque = torque_constant * current_limit
+        return cls(
+            saturation_torque=saturation_torque,
+            free_speed=bus_voltage / back_emf_constant,
+            line_intercept=torque_constant * bus_voltage / phase_resistance,
+            line_slope=-torque_constant * back_emf_constant / phase_resistance,
+            rotor_inertia=rotor_inertia,
+            **kw,
+        )
+
+    def joint_side(self, gear: float) -> dict:
+        """The envelope seen at the joint through gear ratio ``gear``."""
+        return {
+            "max_torque": gear * self.saturation_torque,
+            "max_speed": self.free_speed / gear,
+            "line_intercept": gear * self.line_intercept,
+            "line_slope": gear**2 * self.line_slope,
+        }
+
+
+def catalog() -> dict[str, dict]:
+    """All catalog entries as raw dictionaries, keyed by name."""
+    text = resources.files("actuopt.motor").joinpath("catalog.toml").read_text()
+    return tomllib.loads(text)
+
+
+def motor_from_catalog(name: str) -> Motor:
+    entries = catalog()
+    if name not in entries:
+        raise KeyError(f"unknown motor {name!r}; known: {', '.join(sorted(entries))}")
+    entry = dict(entries[name])
+    source = entry.pop("source", "")
+    entry.pop("description", None)
+    if "torque_constant" in entry:
+        return Motor.from_electrical(name=name, source=source, **entry)
+    return Motor.from_limits(name=name, source=source, **entry)
+
+
+def envelope_slack(torque, speed, gear, saturation_torque, free_speed, line_intercept,
+                   line_slope, envelope="line", sides="both"):
+    """Slacks of the joint-side envelope constraints: every entry is >= 0 when feasible.
+
+    Works on floats, NumPy arrays and CasADi expressions alike, so the optimizer, the
+    checks and the plots share one definition.
+    """
+    if envelope not in ENVELOPES:
+        raise ValueError(f"envelope must be one of {ENVELOPES}, got {envelope!r}")
+    if sides not in LINE_SIDES:
+        raise ValueError(f"line sides must be one of {LINE_SIDES}, got {sides!r}")
+    max_torque = gear * saturation_torque
+    max_speed = free_speed / gear
+    slacks = [max_torque - torque, torque + max_torque, max_speed - speed, speed + max_speed]
+    if envelope == "line":
+        band_centre = gear**2 * line_slope * speed
+        if sides in ("both", "upper"):
+            slacks.append(band_centre + gear * line_intercept - torque)
+        if sides in ("both", "lower"):
+            slacks.append(torque - band_centre + gear * line_intercept)
+    return slacks
+
+
+def max_torque_at_speed(speed, gear, motor: Motor, envelope="line"):
+    """Largest positive joint torque the envelope allows at joint speed ``speed``."""
+    side = motor.joint_side(gear)
+    top = np.full_like(np.asarray(speed, dtype=float), side["max_torque"])
+    if envelope == "line":
+        top = np.minimum(top, side["line_intercept"] + side["line_slope"] * np.asarray(speed))
+    return top
+
+
+def envelope_polygon(gear, motor: Motor, envelope="line", sides="both", n=200):
+    """Vertices (speed, torque) of the feasible joint-side region, for shading in plots."""
+    side = motor.joint_side(gear)
+    w = np.linspace(-side["max_speed"], side["max_speed"], n)
+    upper = np.full_like(w, side["max_torque"])
+    lower = -upper
+    if envelope == "line":
+        if sides in ("both", "upper"):
+            upper = np.minimum(upper, side["line_slope"] * w + side["line_intercept"])
+        if sides in ("both", "lower"):
+            lower = np.maximum(lower, side["line_slope"] * w - side["line_intercept"])
+    keep = upper >= lower
+    w, upper, lower = w[keep], upper[keep], lower[keep]
+    return np.concatenate([w, w[::-1]]), np.concatenate([upper, lower[::-1]])

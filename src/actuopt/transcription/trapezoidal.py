@@ -1,0 +1,29 @@
+"""Trapezoidal collocation: second-order accurate, torques linear between nodes."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from actuopt.transcription.base import Transcription
+
+
+class Trapezoidal(Transcription):
+    name = "trapezoidal"
+
+    def control_fractions(self):
+        return self.node_fractions()
+
+    def add_dynamics(self):
+        x, u = self.states, self.controls
+        slope = self.vector_field(x, u)
+        self.opti.subject_to(
+            ca.vec(x[:, 1:] - x[:, :-1] - self.step / 2 * (slope[:, :-1] + slope[:, 1:])) == 0)
+        self.add_motor_constraints(x, u)
+        self.add_state_constraints(x[:, 1:])
+        return self.force_at_columns(x, u)
+
+    def control_at(self, t, controls, stance_time):
+        t = np.atleast_1d(np.asarray(t, float))
+        grid = self.node_fractions() * stance_time
+        return np.vstack([np.interp(t, grid, row) for row in controls])
