@@ -113,7 +113,15 @@ class TaskConfig(_Section):
     min_stance_time: Positive = 0.02
     transcription: Literal["hermite_simpson", "trapezoidal", "backward_euler"] = "hermite_simpson"
     intervals: Annotated[int, Field(ge=2, le=5000)] = 40
+    # Ratio of the first to the last interval length. The push ends at takeoff, the
+    # last node, where the dynamics are fastest; 1 is a uniform mesh (the paper's).
+    mesh_grading: Annotated[float, Field(ge=1, le=100)] = 1.0
     objective: Literal["foot_clearance", "com_apex"] = "foot_clearance"
+    # With a free stance time the leg may idle before it pushes, at no loss of height;
+    # that leaves the push on a few coarse intervals. A tiny price on stance time
+    # (metres of height per second) removes the idling: it can cost at most
+    # time_penalty * max_stance_time of height.
+    time_penalty: NonNegative = 1e-4
 
     @model_validator(mode="after")
     def _times(self):
@@ -132,6 +140,8 @@ class SolverConfig(_Section):
     max_iter: Annotated[int, Field(ge=1)] = 3000
     tol: Positive = 1e-8
     disagreement: Positive = 0.01  # relative spread of start heights flagged `multimodal`
+    accuracy: Positive = 0.01  # re-simulation error above which a design is a discretization artefact
+    refine: Literal["anomalies", "all", "none"] = "anomalies"  # which designs get an accurate re-solve
 
     @model_validator(mode="after")
     def _some_start(self):
@@ -143,7 +153,8 @@ class SolverConfig(_Section):
 class FlagConfig(_Section):
     foot_slip_m: Positive = 0.05  # sideways foot travel during stance
     double_jump_force_n: NonNegative = 1e-2  # ground force counted as "about zero"
-    no_jump_ratio: Annotated[float, Field(gt=0, lt=1)] = 0.5  # height below this share of neighbours'
+    no_jump_ratio: Annotated[float, Field(gt=0, lt=1)] = 0.6  # height below this share of the best neighbour
+    no_jump_min_drop_m: NonNegative = 0.02  # ... and at least this much lower
     boundary_tol: Positive = 0.02  # relative distance to the envelope counted as on it
 
 

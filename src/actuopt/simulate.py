@@ -33,20 +33,21 @@ def resimulate(task: JumpTask, transcription, raw, parameters) -> dict:
     the foot would have left the ground early).
     """
     stance = raw.stance_time
-
-    def torque(t):
-        return transcription.control_at(t, raw.controls, stance)[:, 0]
-
-    rhs = _stance_rhs(task, parameters, torque)
     model, mp = task.model, parameters[:12]
     edges = transcription.node_fractions() * stance
     x = np.asarray(raw.states[:, 0], float)
     min_force = np.inf
     for t0, t1 in zip(edges[:-1], edges[1:]):
-        # Sample strictly inside the interval so zero-order holds use their own torque.
-        mid = 0.5 * (t0 + t1)
+        # Keep torque look-ups inside this interval, so that a zero-order hold uses its
+        # own value even where the integrator evaluates at the interval's end.
+        inset = 1e-9 * (t1 - t0)
+
+        def torque(t, lo=t0 + inset, hi=t1 - inset):
+            return transcription.control_at(min(max(t, lo), hi), raw.controls, stance)[:, 0]
+
+        rhs = _stance_rhs(task, parameters, torque)
         sol = solve_ivp(rhs, (t0, t1), x, method="DOP853", rtol=RTOL, atol=ATOL,
-                        t_eval=[t0 + 1e-9 * (t1 - t0), mid, t1 - 1e-9 * (t1 - t0)])
+                        first_step=t1 - t0, t_eval=[t0, 0.5 * (t0 + t1), t1])
         if not sol.success:
             return {"resim_height": float("nan"), "resim_error": float("nan"),
                     "resim_min_ground_force": float("nan"), "resim_status": sol.message}

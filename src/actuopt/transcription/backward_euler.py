@@ -18,7 +18,7 @@ class BackwardEuler(Transcription):
     name = "backward_euler"
 
     def control_fractions(self):
-        return np.arange(self.intervals) / self.intervals
+        return self.node_fractions()[:-1]
 
     def add_dynamics(self):
         model, n = self.task.model, self.task.dof
@@ -34,15 +34,13 @@ class BackwardEuler(Transcription):
 
         x, controls = self.states, self.controls
         residual, force = step.map(self.intervals)(x[:, :-1], x[:, 1:], controls,
-                                                   self.step, self.model_p)
-        self.opti.subject_to(x[:n, 1:] - x[:n, :-1] == self.step * x[n:, 1:])
+                                                   self.steps, self.model_p)
+        self.opti.subject_to(
+            ca.vec(x[:n, 1:] - x[:n, :-1] - ca.repmat(self.steps, n, 1) * x[n:, 1:]) == 0)
         self.opti.subject_to(ca.vec(residual) == 0)
         self.add_motor_constraints(x[:, :-1], controls)
         self.add_state_constraints(x[:, 1:])
         return force
 
     def control_at(self, t, controls, stance_time):
-        t = np.atleast_1d(np.asarray(t, float))
-        k = np.clip(np.floor(t / stance_time * self.intervals).astype(int),
-                    0, self.intervals - 1)
-        return controls[:, k]
+        return controls[:, self.interval_of(t, stance_time)]

@@ -71,7 +71,7 @@ class Transcription(ABC):
                                          par["max_stance_time"]))
         else:
             self.stance_time = par["stance_time"]
-        self.step = self.stance_time / intervals
+        self.steps = self.stance_time * ca.DM(np.diff(self.node_fractions())).T  # 1 x N
 
         opti.subject_to(self.states[:, 0] == task.start_state(self.p))
         self.ground_force = self.add_dynamics()
@@ -80,7 +80,10 @@ class Transcription(ABC):
         if terminal.numel():
             opti.subject_to(terminal >= 0)
         self.objective = task.objective(self.states[:, -1], self.p)
-        opti.minimize(-self.objective)
+        cost = -self.objective
+        if task.free_time:
+            cost = cost + task.config.task.time_penalty * self.stance_time
+        opti.minimize(cost)
         solver = task.config.solver
         opti.solver(
             "ipopt",
@@ -107,7 +110,16 @@ class Transcription(ABC):
 
     # ------------------------------------------------------------ shared helpers
     def node_fractions(self) -> np.ndarray:
-        return np.linspace(0.0, 1.0, self.intervals + 1)
+        """Node times as fractions of the stance, graded toward takeoff."""
+        ratio = self.task.config.task.mesh_grading
+        widths = np.linspace(ratio, 1.0, self.intervals)
+        return np.concatenate([[0.0], np.cumsum(widths) / widths.sum()])
+
+    def interval_of(self, t, stance_time) -> np.ndarray:
+        """Index of the mesh interval holding each time in ``t``."""
+        edges = self.node_fractions() * stance_time
+        k = np.searchsorted(edges, np.atleast_1d(np.asarray(t, float)), side="right") - 1
+        return np.clip(k, 0, self.intervals - 1)
 
     def vector_field(self, x, u):
         """Stance ODE ``x' = f(x, u)``, vectorized over columns."""

@@ -1,7 +1,8 @@
 """Hermite-Simpson collocation (separated form): fourth-order accurate states.
 
-Torques sit at the nodes and the interval midpoints and are quadratic in between.
-Motor limits, joint limits, ground clearance and ``F >= 0`` hold at the midpoints too.
+Torques sit at the nodes and are linear in between (a free midpoint torque lets the
+optimizer chatter between nodes on bang-bang arcs). Motor limits, joint limits, ground
+clearance and ``F >= 0`` hold at the interval midpoints too.
 """
 
 from __future__ import annotations
@@ -16,13 +17,19 @@ class HermiteSimpson(Transcription):
     name = "hermite_simpson"
 
     def control_fractions(self):
-        return np.linspace(0.0, 1.0, 2 * self.intervals + 1)
+        return self.node_fractions()
+
+    def force_fractions(self):
+        nodes = self.node_fractions()
+        both = np.empty(2 * self.intervals + 1)
+        both[0::2], both[1::2] = nodes, 0.5 * (nodes[:-1] + nodes[1:])
+        return both
 
     def add_dynamics(self):
         x, u = self.states, self.controls
-        u_nodes, u_mid = u[:, 0::2], u[:, 1::2]
+        u_nodes, u_mid = u, 0.5 * (u[:, :-1] + u[:, 1:])
         slope = self.vector_field(x, u_nodes)
-        h = self.step
+        h = ca.repmat(self.steps, x.shape[0], 1)
         x_mid = 0.5 * (x[:, :-1] + x[:, 1:]) + h / 8 * (slope[:, :-1] - slope[:, 1:])
         slope_mid = self.vector_field(x_mid, u_mid)
         defect = x[:, 1:] - x[:, :-1] - h / 6 * (slope[:, :-1] + 4 * slope_mid + slope[:, 1:])
@@ -39,10 +46,6 @@ class HermiteSimpson(Transcription):
         return ca.horzcat(*columns)
 
     def control_at(self, t, controls, stance_time):
+        grid = self.node_fractions() * stance_time
         t = np.atleast_1d(np.asarray(t, float))
-        h = stance_time / self.intervals
-        k = np.clip(np.floor(t / h).astype(int), 0, self.intervals - 1)
-        s = (t - k * h) / h  # position inside the interval, 0..1
-        u0, um, u1 = controls[:, 2 * k], controls[:, 2 * k + 1], controls[:, 2 * k + 2]
-        # Quadratic through (0, u0), (1/2, um), (1, u1).
-        return (u0 * (2 * s - 1) * (s - 1) + um * 4 * s * (1 - s) + u1 * s * (2 * s - 1))
+        return np.vstack([np.interp(t, grid, row) for row in controls])

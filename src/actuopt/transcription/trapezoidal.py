@@ -18,7 +18,8 @@ class Trapezoidal(Transcription):
         x, u = self.states, self.controls
         slope = self.vector_field(x, u)
         self.opti.subject_to(
-            ca.vec(x[:, 1:] - x[:, :-1] - self.step / 2 * (slope[:, :-1] + slope[:, 1:])) == 0)
+            ca.vec(x[:, 1:] - x[:, :-1] - ca.repmat(self.steps, x.shape[0], 1) / 2
+                   * (slope[:, :-1] + slope[:, 1:])) == 0)
         self.add_motor_constraints(x, u)
         self.add_state_constraints(x[:, 1:])
         return self.force_at_columns(x, u)

@@ -1,0 +1,172 @@
+"""The ``actuopt`` command line."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from actuopt.config import load_config, preset_data, preset_names
+from actuopt.errors import ActuoptError
+
+config_options = [
+    click.option("--preset", help="Preset name (see `actuopt presets`)."),
+    click.option("--config", "config_file", type=click.Path(dir_okay=False),
+                 help="TOML file with the same keys as the presets."),
+    click.option("--set", "overrides", multiple=True, metavar="SECTION.KEY=VALUE",
+                 help="Override one key; the value is read as TOML. Repeatable."),
+]
+
+
+def with_config(func):
+    for option in reversed(config_options):
+        func = option(func)
+    return func
+
+
+def _progress(quiet):
+    if quiet or not sys.stderr.isatty():
+        return None
+
+    def report(done, total, result):
+        height = result["height_m"]
+        text = "failed" if not result["success"] else f"{height:.3f} m"
+        click.echo(f"\r[{done}/{total}] hip {result['hip_ratio']:g} -> {text}   ",
+                   err=True, nl=done == total)
+
+    return report
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+def cli():
+    """Choose gear ratios for a jumping leg by trajectory optimization."""
+
+
+@cli.command()
+def presets():
+    """List the presets."""
+    for name in preset_names():
+        click.echo(f"{name:20s} {preset_data(name).get('description', '')}")
+
+
+@cli.command()
+@with_config
+@click.option("--hip", type=float, required=True, help="Hip (or 1DoF) gear ratio.")
+@click.option("--knee", type=float, help="Knee gear ratio (2DoF).")
+@click.option("--out", type=click.Path(file_okay=False), required=True)
+@click.option("--no-figures", is_flag=True, help="Skip the figures and animation.")
+def solve(preset, config_file, overrides, hip, knee, out, no_figures):
+    """Solve one design and write DIR/solution.json and its figures."""
+    from actuopt.output import solution_record, staged_output, write_json
+    from actuopt.solve import solve as solve_design
+
+    config = load_config(preset, config_file, overrides)
+    if config.leg.dof == 1 and knee is not None:
+        raise ActuoptError("a 1DoF leg has no knee gear ratio")
+    result = solve_design(config, hip, knee)
+    with staged_output(Path(out)) as stage:
+        write_json(stage / "solution.json", solution_record(result, config))
+        if result["success"] and not no_figures:
+            from actuopt.plots import design_figures
+            design_figures(result, config, stage / "figures")
+    _report_design(result)
+    click.echo(f"wrote {out}/solution.json")
+
+
+def _report_design(result):
+    if not result["success"]:
+        click.echo(f"FAILED: {result['status']}")
+        return
+    click.echo(f"height {result['height_m']:.4f} m (re-simulated {result['resim_height_m']:.4f} m, "
+               f"error {100 * result['resim_error']:.2f}%), stance {result['stance_time_s']:.3f} s, "
+               f"flags: {result['flags'] or 'none'}")
+
+
+@cli.command()
+@with_config
+@click.option("--hip", required=True, metavar="START:STOP:STEP", help="Hip (or 1DoF) gear ratios.")
+@click.option("--knee", metavar="START:STOP:STEP", help="Knee gear ratios (2DoF).")
+@click.option("--out", type=click.Path(file_okay=False), required=True)
+@click.option("--no-figures", is_flag=True, help="Skip the figures and animation.")
+@click.option("--quiet", is_flag=True, help="No progress output.")
+def sweep(preset, config_file, overrides, hip, knee, out, no_figures, quiet):
+    """Sweep a grid of gear ratios into DIR/results.csv and DIR/summary.json."""
+    from actuopt.study import run_and_write_sweep
+    from actuopt.sweep import parse_range
+
+    config = load_config(preset, config_file, overrides)
+    hips = parse_range(hip, "hip range")
+    knees = parse_range(knee, "knee range") if knee is not None else None
+    if config.leg.dof == 2 and knees is None:
+        raise ActuoptError("a 2DoF sweep needs --knee START:STOP:STEP")
+    if config.leg.dof == 1 and knees is not None:
+        raise ActuoptError("a 1DoF leg has no knee gear ratio")
+    result = run_and_write_sweep(config, hips, knees, Path(out), figures=not no_figures,
+                                 progress=_progress(quiet))
+    best = result.best
+    if best is None:
+        click.echo("no design solved")
+    else:
+        knee_text = f", knee {best['knee_ratio']:g}" if config.leg.dof == 2 else ""
+        click.echo(f"best: hip {best['hip_ratio']:g}{knee_text}")
+        _report_design(best)
+    click.echo(f"wrote {out}/results.csv, {out}/summary.json")
+
+
+@cli.command()
+@click.option("--out", type=click.Path(file_okay=False), default="actuopt-out", show_default=True)
+@click.option("--no-figures", is_flag=True, help="Skip the figures and animations.")
+@click.option("--quiet", is_flag=True, help="No progress output.")
+def run(out, no_figures, quiet):
+    """The paper's studies under the seed and physical conventions, side by side."""
+    from actuopt.study import run_default_study
+
+    text = run_default_study(Path(out), figures=not no_figures, progress=_progress(quiet))
+    click.echo(text)
+
+
+@cli.command("fit-motor")
+@click.argument("csv_file", type=click.Path(dir_okay=False))
+@click.option("--rotor-inertia", type=float, required=True, help="Rotor inertia [kg*m^2].")
+@click.option("--out", type=click.Path(file_okay=False), required=True)
+def fit_motor(csv_file, rotor_inertia, out):
+    """Fit the three-constraint envelope to a measured torque-speed curve (CSV)."""
+    from actuopt.motor import fit_envelope, plot_fit, read_curve
+    from actuopt.output import staged_output, write_json
+
+    try:
+        speed, torque = read_curve(csv_file)
+    except FileNotFoundError:
+        raise ActuoptError(f"file not found: {csv_file}") from None
+    except ValueError as exc:
+        raise ActuoptError(str(exc)) from None
+    motor = fit_envelope(speed, torque, rotor_inertia)
+    with staged_output(Path(out)) as stage:
+        values = {k: getattr(motor, k) for k in ("saturation_torque", "free_speed",
+                                                 "line_intercept", "line_slope", "rotor_inertia")}
+        write_json(stage / "motor.json", values)
+        plot_fit(speed, torque, motor, stage / "motor_fit.png")
+    click.echo("[motor]\n" + "\n".join(f"{k} = {v:.6g}" for k, v in values.items()))
+
+
+def main(argv=None):
+    """Entry point: bad input ends with one line on stderr and exit status 2."""
+    try:
+        cli.main(args=argv, prog_name="actuopt", standalone_mode=False)
+    except ActuoptError as exc:
+        click.echo(f"actuopt: error: {exc}", err=True)
+        sys.exit(2)
+    except click.UsageError as exc:
+        click.echo(f"actuopt: error: {exc.format_message()}", err=True)
+        sys.exit(2)
+    except click.exceptions.Abort:
+        click.echo("actuopt: aborted", err=True)
+        sys.exit(130)
+    except click.exceptions.Exit as exc:
+        sys.exit(exc.exit_code)
+    sys.exit(0)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,110 @@
+"""Writing results: solution.json, results.csv, summary.json, all or nothing."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from actuopt import __version__
+from actuopt.config import Config
+
+SERIES = ("t", "angles", "rates", "torque", "joint_speed", "motor_speed", "motor_torque",
+          "ground_force_t", "ground_force", "control_t", "controls", "hip_height", "foot_x",
+          "com_height", "com_velocity")
+
+
+def _plain(value):
+    """JSON-ready value: arrays to lists, NaN and infinities to None."""
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (np.floating, float)):
+        return None if not math.isfinite(value) else float(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def solution_record(result, config: Config) -> dict:
+    from actuopt.solve import ROW_KEYS
+
+    record = {k: result.get(k) for k in ROW_KEYS}
+    record.update(success=result["success"], message=result.get("message", ""),
+                  start_heights=result.get("start_heights", {}))
+    if result["success"]:
+        record["series"] = {k: result[k] for k in SERIES}
+        record["series_units"] = {
+            "t": "s", "angles": "rad from horizontal (thigh, shank)", "rates": "rad/s",
+            "torque": "N*m at the joint", "joint_speed": "rad/s", "motor_speed": "rad/s",
+            "motor_torque": "N*m at the motor", "ground_force": "N", "hip_height": "m",
+            "foot_x": "m from the rail", "com_height": "m", "com_velocity": "m/s (vertical)"}
+    record["config"] = config.model_dump(mode="json")
+    record["version"] = __version__
+    return _plain(record)
+
+
+def write_json(path: Path, data):
+    path.write_text(json.dumps(_plain(data), indent=1) + "\n")
+
+
+@contextlib.contextmanager
+def staged_output(out: Path):
+    """Write into a scratch folder beside ``out`` and move it into place at the end.
+
+    A run that fails part-way leaves no half-written results behind.
+    """
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        yield stage
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+    if out.exists():
+        shutil.rmtree(out)
+    stage.rename(out)
+
+
+def sweep_summary(sweep) -> dict:
+    table = sweep.table
+    ok = table[table["success"]]
+    best = sweep.best
+    summary = {
+        "preset": sweep.config.name,
+        "designs": int(len(table)),
+        "solved": int(len(ok)),
+        "failed": int((~table["success"]).sum()),
+        "elapsed_s": sweep.elapsed_s,
+        "version": __version__,
+        "fingerprint": sweep.config.fingerprint(),
+        "config": sweep.config.model_dump(mode="json"),
+    }
+    if best is not None:
+        summary["best"] = {k: best.get(k) for k in (
+            "hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stance_time_s",
+            "resim_height_m", "resim_error", "flags", "artefact", "status")}
+        checked = ok[ok["resim_error"] <= sweep.config.solver.accuracy]
+        summary["checked_designs"] = int(len(checked))
+        flagged = {}
+        for flags in ok["flags"].fillna(""):
+            for flag in filter(None, flags.split(";")):
+                flagged[flag] = flagged.get(flag, 0) + 1
+        summary["flag_counts"] = flagged
+        artefacts = {}
+        for kinds in ok["artefact"].fillna(""):
+            for kind in filter(None, kinds.split(";")):
+                artefacts[kind] = artefacts.get(kind, 0) + 1
+        summary["artefact_counts"] = artefacts
+    return summary

@@ -1,0 +1,94 @@
+"""Studies: a sweep written to disk, and the default study of ``actuopt run``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from actuopt.config import Config, load_config
+from actuopt.output import solution_record, staged_output, sweep_summary, write_json
+from actuopt.sweep import SweepResult, parse_range, run_sweep
+
+
+def write_sweep(result: SweepResult, folder: Path, figures=True):
+    result.table.drop(columns=["success"]).to_csv(folder / "results.csv", index=False)
+    write_json(folder / "summary.json", sweep_summary(result))
+    best = result.best
+    if best is not None:
+        write_json(folder / "best_solution.json", solution_record(best, result.config))
+    if figures:
+        from actuopt.plots import sweep_figures
+        sweep_figures(result, folder / "figures")
+
+
+def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, progress=None,
+                        workers=None) -> SweepResult:
+    result = run_sweep(config, hips, knees, progress, workers)
+    with staged_output(out) as stage:
+        write_sweep(result, stage, figures)
+    return result
+
+
+# The paper's studies (Sec. IV): 1DoF 1:40 step 0.5 (Fig. 10; the paper's text says
+# 0 to 40 step 1, its code sweeps 0.5 steps); 2DoF coarse 1:30:2 then fine 7:15:0.5.
+STUDIES = [
+    ("seed-1dof", "seed-1dof", [], "1:40:0.5", None),
+    ("seed-1dof-payload", "seed-1dof", ["leg.body_mass=1.315"], "1:40:0.5", None),
+    ("seed-2dof-coarse", "seed-2dof", [], "1:30:2", "1:30:2"),
+    ("seed-2dof-fine", "seed-2dof", [], "7:15:0.5", "7:15:0.5"),
+    ("mini-cheetah-1dof", "mini-cheetah-1dof", [], "1:40:0.5", None),
+    ("mini-cheetah-2dof-coarse", "mini-cheetah-2dof", [], "1:30:2", "1:30:2"),
+    ("mini-cheetah-2dof-fine", "mini-cheetah-2dof", [], "7:15:0.5", "7:15:0.5"),
+]
+
+
+def _best_text(result: SweepResult) -> str:
+    best = result.best
+    if best is None:
+        return "no design solved"
+    ratio = f"{best['hip_ratio']:g}" if np.isnan(best["knee_ratio"]) else \
+        f"{best['hip_ratio']:g}/{best['knee_ratio']:g}"
+    checked = "passes" if best["resim_error"] <= result.config.solver.accuracy else "FAILS"
+    return (f"{ratio:>10s}  {best['height_m']:.3f} m  (re-simulated {best['resim_height_m']:.3f} m, "
+            f"{100 * best['resim_error']:.1f}% error: {checked} the 1% check)")
+
+
+def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES) -> str:
+    """Run the paper's studies under both conventions; return the text summary."""
+    lines = ["actuopt default study: best gear ratios (hip/knee) and heights", ""]
+    with staged_output(out) as stage:
+        found = {}
+        for name, preset, overrides, hip, knee in studies:
+            config = load_config(preset, overrides=overrides)
+            config = config.model_copy(update={"name": name})
+            result = run_sweep(config, parse_range(hip), parse_range(knee) if knee else None,
+                               progress)
+            folder = stage / name
+            folder.mkdir()
+            write_sweep(result, folder, figures)
+            found[name] = result
+            lines.append(f"{name:26s} {_best_text(result)}")
+        lines += ["", *_comparison(found)]
+        (stage / "summary.txt").write_text("\n".join(lines) + "\n")
+    return "\n".join(lines)
+
+
+def _comparison(found: dict) -> list[str]:
+    """Seed vs physical, stated from the numbers."""
+    lines = []
+    for seed, physical in (("seed-1dof", "mini-cheetah-1dof"),
+                           ("seed-2dof-fine", "mini-cheetah-2dof-fine")):
+        if seed not in found or physical not in found:
+            continue
+        a, b = found[seed].best, found[physical].best
+        if a is None or b is None:
+            continue
+        def ratio(r):
+            return f"{r['hip_ratio']:g}" if np.isnan(r["knee_ratio"]) else \
+                f"{r['hip_ratio']:g}/{r['knee_ratio']:g}"
+        change = "the same" if ratio(a) == ratio(b) else f"{ratio(b)} instead of {ratio(a)}"
+        lines.append(f"{physical} vs {seed}: best ratio {change}; height "
+                     f"{b['height_m']:.3f} m vs {a['height_m']:.3f} m "
+                     f"({100 * (b['height_m'] / a['height_m'] - 1):+.0f}%)")
+    return lines

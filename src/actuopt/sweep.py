@@ -1,0 +1,291 @@
+"""Sweeps over gear-ratio grids, robust to local optima and checked for accuracy.
+
+Each design is solved from every configured start plus continuation from its solved
+neighbours (a forward pass from the left/upper neighbours, then a backward pass from
+the right/lower ones), and the best is kept. Designs then get their cross-design
+flags (``no_jump``) and artefact diagnosis:
+
+* ``local_optimum``: some start converged to a worse solution of the same discrete
+  problem than the one reported (the start names are listed in ``trapped_starts``);
+* ``discretization``: the re-simulated height differs from the optimizer's by more
+  than ``solver.accuracy``; the continuous-time answer differs from the discrete one.
+  Anomalous designs (``no_jump``) are re-solved with an accurate transcription and
+  that height is reported as ``refined_height_m``.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import re
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import pandas as pd
+
+from actuopt.config import Config
+from actuopt.errors import ConfigError
+from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult
+
+COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m"]
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+
+
+def parse_range(text: str, what: str = "range") -> np.ndarray:
+    """``START:STOP:STEP`` (STOP included) or a single value, as gear ratios."""
+    text = str(text).strip()
+    if re.fullmatch(_NUMBER, text):
+        values = np.array([float(text)])
+    else:
+        match = re.fullmatch(rf"({_NUMBER}):({_NUMBER}):({_NUMBER})", text)
+        if not match:
+            raise ConfigError(f"malformed {what} {text!r}: expected START:STOP:STEP or a number")
+        start, stop, step = (float(g) for g in match.groups())
+        if step <= 0:
+            raise ConfigError(f"{what} {text!r}: STEP must be positive")
+        if stop < start:
+            raise ConfigError(f"{what} {text!r}: STOP is below START")
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        if count > 100_000:
+            raise ConfigError(f"{what} {text!r}: {count} values is too many")
+        values = np.round(start + step * np.arange(count), 10)
+    if np.any(values <= 0):
+        raise ConfigError(f"{what} {text!r}: gear ratios must be positive")
+    return values
+
+
+@dataclass
+class SweepResult:
+    """Table of designs plus the full solution of each (for figures and reports)."""
+
+    config: Config
+    table: pd.DataFrame
+    results: dict = field(default_factory=dict)  # (hip, knee) -> JumpResult
+    elapsed_s: float = 0.0
+
+    @property
+    def best(self) -> JumpResult | None:
+        ok = self.table[self.table["success"]]
+        if ok.empty:
+            return None
+        row = ok.loc[ok["height_m"].idxmax()]
+        return self.results[_key(row["hip_ratio"], row["knee_ratio"])]
+
+
+def _key(hip, knee):
+    return (round(float(hip), 10), None if knee is None or math.isnan(knee) else round(float(knee), 10))
+
+
+def _neighbours(i, j, n_hip, n_knee, direction):
+    """Grid neighbours solved before (i, j) in a pass going ``direction`` (+1 or -1)."""
+    for di, dj in ((0, -direction), (-direction, 0)):
+        a, b = i + di, j + dj
+        if 0 <= a < n_hip and 0 <= b < n_knee:
+            yield a, b
+
+
+def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, total=None):
+    """Forward and backward continuation passes over one block of grid rows."""
+    solver = DesignSolver(config)
+    shape = (len(hips), len(knee_values))
+    results, raws, runs = {}, {}, {}
+    continuation = config.solver.continuation
+    total = total or shape[0] * shape[1]
+
+    def solve_at(i, j, direction):
+        hip, knee = hips[i], knee_values[j]
+        warm = tuple(raws[(a, b)].as_guess() for a, b in _neighbours(i, j, *shape, direction)
+                     if continuation and raws.get((a, b)) is not None)
+        if direction > 0:
+            attempt = solver.attempts(hip, knee, warm)
+        else:  # backward pass: only the continuation starts, added to the earlier runs
+            attempt = [solver.transcription.solve(solver.task.parameters(hip, knee), g)
+                       for g in warm]
+        runs[(i, j)] = runs.get((i, j), []) + attempt
+        t0 = time.perf_counter()
+        result, raw = solver.assess(hip, knee, runs[(i, j)])
+        result["solve_time_s"] = sum(r.solve_time for r in runs[(i, j)]) + time.perf_counter() - t0
+        results[(i, j)], raws[(i, j)] = result, raw
+
+    done = offset
+    for i in range(shape[0]):
+        for j in range(shape[1]):
+            solve_at(i, j, +1)
+            done += 1
+            if progress:
+                progress(done, total, results[(i, j)])
+    if continuation and shape[0] * shape[1] > 1:
+        for i in reversed(range(shape[0])):
+            for j in reversed(range(shape[1])):
+                solve_at(i, j, -1)
+    outcomes = {key: [(r.start, r.success, _height(solver, results[key], r)) for r in attempt]
+                for key, attempt in runs.items()}
+    return results, raws, outcomes
+
+
+def _height(solver, result, raw):
+    if not raw.success:
+        return math.nan
+    knee = None if solver.task.dof == 1 else result["knee_ratio"]
+    return solver.task.height(raw.states[:, -1], solver.task.parameters(result["hip_ratio"], knee))
+
+
+def _block_job(args):
+    config, hips, knee_values = args
+    return _solve_block(config, hips, knee_values)
+
+
+def run_sweep(config: Config, hips, knees=None,
+              progress: Callable[[int, int, JumpResult], None] | None = None,
+              workers: int | None = None) -> SweepResult:
+    """Solve every design of the grid ``hips`` x ``knees`` and return the checked table.
+
+    With several workers the hip values are split into contiguous blocks, one process
+    each; designs on block edges then get one more continuation start from across.
+    """
+    started = time.perf_counter()
+    dof = config.leg.dof
+    hips = np.atleast_1d(np.asarray(hips, float))
+    if dof == 2 and knees is None:
+        raise ConfigError("a 2DoF sweep needs a knee range")
+    if dof == 1 and knees is not None:
+        raise ConfigError("a 1DoF leg has no knee gear ratio")
+    knee_values = [None] if dof == 1 else list(np.atleast_1d(np.asarray(knees, float)))
+    _check_ratios(hips, "hip")
+    if dof == 2:
+        _check_ratios(knee_values, "knee")
+    total = len(hips) * len(knee_values)
+    workers = max(1, min(workers or os.cpu_count() or 1, len(hips)))
+    blocks = [b for b in np.array_split(np.arange(len(hips)), workers) if len(b)]
+    results, raws, outcomes = {}, {}, {}
+    if len(blocks) == 1:
+        parts = [_solve_block(config, hips, knee_values, progress, 0, total)]
+    else:
+        context = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(len(blocks), mp_context=context) as pool:
+            futures = [pool.submit(_block_job, (config, hips[b], knee_values)) for b in blocks]
+            parts = []
+            done = 0
+            for future in futures:
+                parts.append(future.result())
+                done += len(parts[-1][0])
+                if progress:
+                    last = list(parts[-1][0].values())[-1]
+                    progress(done, total, last)
+    for block, (res, raw, out) in zip(blocks, parts):
+        for (i, j), value in res.items():
+            key = (int(block[i]), j)
+            results[key], raws[key], outcomes[key] = value, raw[(i, j)], out[(i, j)]
+    if len(blocks) > 1 and config.solver.continuation:
+        _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values))
+    shape = (len(hips), len(knee_values))
+    _cross_design_flags(config, results, shape)
+    _diagnose(config, results, outcomes)
+    _refine_anomalies(config, results, hips, knee_values)
+
+    table = pd.DataFrame([_row(results[(i, j)]) for i in range(shape[0])
+                          for j in range(shape[1])], columns=COLUMNS + ["success"])
+    by_key = {_key(r["hip_ratio"], r["knee_ratio"]): r for r in results.values()}
+    return SweepResult(config, table, by_key, time.perf_counter() - started)
+
+
+def _check_ratios(values, joint):
+    for value in values:
+        if not (math.isfinite(value) and value > 0):
+            raise ConfigError(f"{joint} gear ratio must be positive, got {value}")
+
+
+def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
+    """Continuation across block edges: each edge row starts from the row next to it."""
+    solver = DesignSolver(config)
+    for left, right in zip(blocks[:-1], blocks[1:]):
+        for i, neighbour in ((int(left[-1]), int(right[0])), (int(right[0]), int(left[-1]))):
+            for j in range(n_knee):
+                raw = raws.get((neighbour, j))
+                if raw is None:
+                    continue
+                result = results[(i, j)]
+                knee = None if config.leg.dof == 1 else result["knee_ratio"]
+                p = solver.task.parameters(result["hip_ratio"], knee)
+                attempt = solver.transcription.solve(p, raw.as_guess())
+                height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
+                outcomes[(i, j)].append((attempt.start, attempt.success, height))
+                old = raws.get((i, j))
+                if attempt.success and (old is None or attempt.objective > old.objective + 1e-9):
+                    runs = [attempt]
+                    new, new_raw = solver.assess(result["hip_ratio"], knee, runs)
+                    new["starts"] = len(outcomes[(i, j)])
+                    new["solve_time_s"] = result["solve_time_s"] + attempt.solve_time
+                    new["start_heights"] = {**result["start_heights"], "continuation": height}
+                    results[(i, j)], raws[(i, j)] = new, new_raw
+                else:
+                    result["starts"] = len(outcomes[(i, j)])
+
+
+def _row(result: JumpResult) -> dict:
+    row = {k: result.get(k) for k in COLUMNS}
+    row["success"] = bool(result["success"])
+    return row
+
+
+def _cross_design_flags(config: Config, results: dict, shape):
+    ratio, min_drop = config.flags.no_jump_ratio, config.flags.no_jump_min_drop_m
+    for (i, j), result in results.items():
+        if not result["success"]:
+            continue
+        around = [results.get((i + di, j + dj)) for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+        heights = [r["height_m"] for r in around if r is not None and r["success"]]
+        if heights and result["height_m"] < ratio * max(heights) \
+                and max(heights) - result["height_m"] > min_drop:
+            result["flags"] = ";".join(filter(None, [result["flags"], "no_jump"]))
+
+
+def _diagnose(config: Config, results: dict, outcomes: dict):
+    accuracy = config.solver.accuracy
+    for key, result in results.items():
+        result["trapped_starts"] = ""
+        result["refined_height_m"] = math.nan
+        if not result["success"]:
+            continue
+        best = result["height_m"]
+        tried = outcomes[key]
+        trapped = sorted({start for start, ok, height in tried
+                          if ok and height < best * (1 - config.solver.disagreement)})
+        result["trapped_starts"] = ";".join(trapped)
+        kinds = []
+        if trapped:
+            kinds.append("local_optimum")
+        if not result["resim_error"] <= accuracy:
+            kinds.append("discretization")
+        result["artefact"] = ";".join(kinds)
+
+
+def accurate_config(config: Config) -> Config:
+    """The same continuous problem under an accurate transcription (Hermite-Simpson)."""
+    task = config.task.model_copy(update={"transcription": "hermite_simpson",
+                                          "intervals": max(config.task.intervals // 2, 60)})
+    return config.model_copy(update={"task": task})
+
+
+def _refine_anomalies(config: Config, results: dict, hips, knee_values):
+    if config.solver.refine == "none":
+        return
+    targets = [k for k, r in results.items()
+               if config.solver.refine == "all" or "no_jump" in r["flags"]]
+    if not targets:
+        return
+    if config.task.transcription == "hermite_simpson" and config.solver.refine != "all":
+        refined_solver = DesignSolver(config.model_copy(update={"task": config.task.model_copy(
+            update={"intervals": 2 * config.task.intervals})}))
+    else:
+        refined_solver = DesignSolver(accurate_config(config))
+    for key in targets:
+        result = results[key]
+        knee = None if math.isnan(result["knee_ratio"]) else result["knee_ratio"]
+        refined, _ = refined_solver.solve(result["hip_ratio"], knee)
+        if refined["success"] and refined["resim_error"] <= config.solver.accuracy:
+            result["refined_height_m"] = refined["height_m"]
