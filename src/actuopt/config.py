@@ -117,11 +117,11 @@ class TaskConfig(_Section):
     # last node, where the dynamics are fastest; 1 is a uniform mesh (the paper's).
     mesh_grading: Annotated[float, Field(ge=1, le=100)] = 1.0
     objective: Literal["foot_clearance", "com_apex"] = "foot_clearance"
-    # With a free stance time the leg may idle before it pushes, at no loss of height;
-    # that leaves the push on a few coarse intervals. A tiny price on stance time
-    # (metres of height per second) removes the idling: it can cost at most
-    # time_penalty * max_stance_time of height.
-    time_penalty: NonNegative = 1e-4
+    # Price on stance time (metres of height per second of stance; free stance only).
+    # Without it the leg may idle before it pushes at no loss of height, and the mesh
+    # offers spurious optima that stretch the stance to move the push onto the finest
+    # intervals. At an interior optimum the price costs height only to second order.
+    time_penalty: NonNegative = 0.05
 
     @model_validator(mode="after")
     def _times(self):

@@ -80,9 +80,12 @@ class Transcription(ABC):
         if terminal.numel():
             opti.subject_to(terminal >= 0)
         self.objective = task.objective(self.states[:, -1], self.p)
+        # Price on stance time (free-time problems only); a parameter, so that a solve can
+        # search with a large price and then polish with the configured one.
+        self.time_penalty = opti.parameter()
         cost = -self.objective
         if task.free_time:
-            cost = cost + task.config.task.time_penalty * self.stance_time
+            cost = cost + self.time_penalty * self.stance_time
         opti.minimize(cost)
         solver = task.config.solver
         opti.solver(
@@ -148,9 +151,13 @@ class Transcription(ABC):
         return self.task.model.ground_force.map(x.shape[1])(x, u, self.model_p)
 
     # ------------------------------------------------------------ solving
-    def solve(self, parameters: np.ndarray, guess: Guess) -> RawSolution:
+    def solve(self, parameters: np.ndarray, guess: Guess,
+              time_penalty: float | None = None) -> RawSolution:
         opti = self.opti
         opti.set_value(self.p, parameters)
+        if time_penalty is None:
+            time_penalty = self.task.config.task.time_penalty
+        opti.set_value(self.time_penalty, time_penalty)
         opti.set_initial(self.states, guess.states)
         opti.set_initial(self.controls, guess.controls)
         if self.task.free_time:
