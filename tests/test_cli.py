@@ -1,0 +1,92 @@
+"""The command line: outputs, and one-line errors with exit status 2."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+ACTUOPT = [sys.executable, "-m", "actuopt.cli"]
+
+
+def run(*args, cwd=None):
+    return subprocess.run(ACTUOPT + list(args), capture_output=True, text=True, cwd=cwd,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+
+
+@pytest.mark.parametrize("args, message", [
+    (["solve", "--preset", "nope", "--hip", "5"], "unknown preset 'nope'"),
+    (["solve", "--preset", "seed-1dof", "--set", "leg.wings=2", "--hip", "5"], "leg.wings: unknown key"),
+    (["solve", "--preset", "seed-1dof", "--set", "leg.body_mass=-1", "--hip", "5"], "leg.body_mass"),
+    (["solve", "--preset", "seed-1dof", "--set", "leg.thigh_mass=-0.1", "--hip", "5"], "greater than or equal to 0"),
+    (["solve", "--preset", "seed-1dof", "--hip", "0"], "gear ratio must be positive"),
+    (["solve", "--preset", "seed-1dof", "--hip", "-3"], "gear ratio must be positive"),
+    (["solve", "--preset", "seed-2dof", "--set", "leg.initial_thigh_angle_deg=95", "--hip", "5",
+      "--knee", "5"], "outside thigh_angle_limits_deg"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "1:x:2"], "malformed hip range '1:x:2'"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "5:1:1"], "STOP is below START"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "1:5:0"], "STEP must be positive"),
+    (["sweep", "--preset", "seed-2dof", "--hip", "1:5:1"], "needs --knee"),
+    (["solve", "--preset", "seed-1dof", "--set", "leg.shank_length=0.3", "--hip", "5"],
+     "thigh_length == shank_length"),
+    (["solve", "--config", "missing.toml", "--hip", "5"], "config file not found"),
+    (["solve", "--preset", "seed-1dof", "--set", "task.transcription=simpson", "--hip", "5"],
+     "task.transcription"),
+    (["solve", "--preset", "seed-1dof"], "Missing option '--hip'"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
+    out = tmp_path / "out"
+    proc = run(*args, "--out", str(out))
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert message in lines[0]
+    assert "Traceback" not in proc.stderr
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []  # no scratch folder left either
+
+
+def test_presets_lists_all():
+    proc = run("presets")
+    assert proc.returncode == 0
+    for name in ("seed-1dof", "seed-2dof", "mini-cheetah-1dof", "mini-cheetah-2dof"):
+        assert name in proc.stdout
+
+
+def test_solve_writes_solution(tmp_path):
+    out = tmp_path / "design"
+    proc = run("solve", "--preset", "seed-1dof", "--hip", "10.5", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    record = json.loads((out / "solution.json").read_text())
+    assert record["success"] is True
+    assert record["height_m"] == pytest.approx(0.612, rel=0.01)
+    assert record["resim_height_m"] > 0
+    series = record["series"]
+    assert len(series["t"]) == 151 and len(series["ground_force"]) == 150
+    for key in ("angles", "rates", "torque", "motor_speed", "ground_force"):
+        assert key in series
+    for figure in ("torque_speed.png", "time_series.png", "jump.gif"):
+        assert (out / "figures" / figure).stat().st_size > 1000
+
+
+def test_sweep_writes_table_and_summary(tmp_path):
+    out = tmp_path / "sweep"
+    config = tmp_path / "leg.toml"
+    config.write_text('[task]\nintervals = 60\n')
+    proc = run("sweep", "--preset", "seed-1dof", "--config", str(config), "--set",
+               "task.stance_time=0.5", "--hip", "8:12:2", "--out", str(out), "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_csv(out / "results.csv")
+    for column in ("hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps",
+                   "stance_time_s", "status", "flags", "resim_height_m", "resim_error",
+                   "starts", "iterations", "solve_time_s"):
+        assert column in table.columns
+    assert list(table["hip_ratio"]) == [8.0, 10.0, 12.0]
+    assert (table["stance_time_s"] == 0.5).all()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["designs"] == 3
+    assert summary["config"]["task"]["intervals"] == 60
+    assert summary["best"]["height_m"] == pytest.approx(table["height_m"].max())
+    assert (out / "figures" / "height_vs_ratio.png").exists()

@@ -1,0 +1,107 @@
+"""Dynamics checks: energy conservation and the ground force against Newton's law."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from actuopt.config import load_config
+from actuopt.model import GRAVITY
+from actuopt.task import JumpTask
+
+CASES = [("seed-1dof", 1), ("seed-2dof", 2), ("mini-cheetah-1dof", 1), ("mini-cheetah-2dof", 2)]
+
+
+def _task(preset):
+    return JumpTask(load_config(preset))
+
+
+def _start(task, dof):
+    p = task.parameters(9.0, 7.0 if dof == 2 else None)
+    angles = [np.radians(50.0)] if dof == 1 else [np.radians(50.0), np.radians(125.0)]
+    rates = [1.5] if dof == 1 else [1.5, -2.0]
+    return p, np.array(angles + rates)
+
+
+@pytest.mark.parametrize("preset, dof", CASES)
+def test_energy_is_conserved_without_torque(preset, dof):
+    task = _task(preset)
+    model = task.model
+    p, x0 = _start(task, dof)
+    mp = p[:12]
+    zero = np.zeros(dof)
+
+    def rhs(t, x):
+        return np.concatenate([x[dof:], np.asarray(model.acceleration(x, zero, mp)).ravel()])
+
+    def energy(x):
+        q = np.concatenate([[0.0], x[:dof]])
+        qd = np.concatenate([[0.0], x[dof:]])
+        return float(model.energy(q, qd, mp))
+
+    sol = solve_ivp(rhs, (0, 0.08), x0, rtol=1e-11, atol=1e-11, dense_output=True)
+    energies = [energy(sol.sol(t)) for t in np.linspace(0, 0.08, 9)]
+    assert np.ptp(energies) < 1e-7 * max(1.0, abs(energies[0]))
+    # ...and a torque does change it (the check can fail).
+    pushed = solve_ivp(lambda t, x: np.concatenate(
+        [x[dof:], np.asarray(model.acceleration(x, np.ones(dof), mp)).ravel()]),
+        (0, 0.08), x0, rtol=1e-11, atol=1e-11)
+    assert abs(energy(pushed.y[:, -1]) - energies[0]) > 1e-3
+
+
+@pytest.mark.parametrize("preset, dof", CASES)
+def test_ground_force_holds_a_static_leg(preset, dof):
+    """Hand calculation: a leg held still carries its whole weight, F = m*g."""
+    task = _task(preset)
+    model = task.model
+    p, x0 = _start(task, dof)
+    mp = p[:12]
+    x = x0.copy()
+    x[dof:] = 0.0
+    # The torques that hold the leg still: acceleration is linear in the torque.
+    base = np.asarray(model.acceleration(x, np.zeros(dof), mp)).ravel()
+    jac = np.column_stack([np.asarray(model.acceleration(x, e, mp)).ravel() - base
+                           for e in np.eye(dof)])
+    hold = np.linalg.solve(jac, -base)
+    assert np.allclose(np.asarray(model.acceleration(x, hold, mp)).ravel(), 0, atol=1e-9)
+    leg = task.config.leg
+    weight = (leg.body_mass + leg.thigh_mass + leg.shank_mass) * GRAVITY
+    assert float(model.ground_force(x, hold, mp)) == pytest.approx(weight, rel=1e-9)
+
+
+@pytest.mark.parametrize("preset, dof", CASES)
+def test_ground_force_is_newtons_law_for_the_com(preset, dof):
+    """F = m*(g + z_com'') in any state: the rail only pushes sideways."""
+    task = _task(preset)
+    model = task.model
+    p, x = _start(task, dof)
+    mp = p[:12]
+    u = np.linspace(3.0, -2.0, dof)
+    accel = np.asarray(model.acceleration(x, u, mp)).ravel()
+    h = 1e-6
+    step = np.concatenate([x[dof:], accel])
+    vz = [float(model.com(x + s * h * step, mp)[3]) for s in (-1, 1)]
+    com_accel = (vz[1] - vz[0]) / (2 * h)
+    leg = task.config.leg
+    mass = leg.body_mass + leg.thigh_mass + leg.shank_mass
+    assert float(model.ground_force(x, u, mp)) == pytest.approx(mass * (GRAVITY + com_accel), rel=1e-5)
+
+
+def test_physical_knee_torque_reacts_on_the_thigh():
+    physical = _task("mini-cheetah-2dof").model
+    seed = _task("seed-2dof").model
+    assert np.allclose(np.asarray(physical.actuation([2.0, 3.0])).ravel(), [-1.0, 3.0])
+    assert np.allclose(np.asarray(seed.actuation([2.0, 3.0])).ravel(), [2.0, 3.0])
+    # Physical knee speed is relative: shank rate minus thigh rate.
+    assert np.allclose(np.asarray(physical.joint_speed([1, 2, 0.5, 2.0])).ravel(), [0.5, 1.5])
+
+
+def test_reflected_rotor_inertia_grows_with_the_square_of_the_gear():
+    task = _task("mini-cheetah-1dof")
+    model = task.model
+    q, qd = [0.0, 0.8], [0.0, 1.0]
+    energies = []
+    for gear in (5.0, 10.0):
+        p = task.parameters(gear)[:12]
+        energies.append(float(model.energy(q, qd, p)))
+    rotor = task.motor.rotor_inertia
+    assert energies[1] - energies[0] == pytest.approx(0.5 * rotor * (100 - 25), rel=1e-9)

@@ -1,0 +1,73 @@
+"""The paper's numbers, reproduced from its own formulation (1% tolerance)."""
+
+import numpy as np
+import pytest
+
+import actuopt
+from actuopt.config import load_config
+
+
+@pytest.mark.parametrize("preset, overrides, ratios, height", [
+    ("seed-1dof", [], (10.5,), 0.612),
+    ("seed-1dof", ["leg.body_mass=1.315"], (12.5,), 0.511),
+    ("seed-2dof", [], (9.0, 9.0), 0.882),
+    ("seed-2dof", [], (10.0, 10.0), 0.884),
+])
+def test_seed_heights(preset, overrides, ratios, height):
+    result = actuopt.solve(load_config(preset, overrides=overrides), *ratios)
+    assert result.success
+    assert result.height_m == pytest.approx(height, rel=0.01)
+    # Every start of the paper's own problem agrees here: no local optimum.
+    assert max(result.start_heights.values()) - min(result.start_heights.values()) < 1e-4
+    # The paper's backward Euler at its step is inaccurate: re-simulation says so.
+    assert result.resim_error > 0.05
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("overrides, best_ratio, height", [
+    ([], 10.5, 0.612),
+    (["leg.body_mass=1.315"], 12.5, 0.511),
+])
+def test_seed_1dof_sweep_peak(overrides, best_ratio, height):
+    table = actuopt.sweep(load_config("seed-1dof", overrides=overrides), "1:40:0.5")
+    # With the payload the leg cannot even hold itself up below g = 2.5: holding the
+    # start pose takes about 1.46 kg * 9.81 * 2*0.209*cos(10 deg) = 5.9 N*m > 2.75*g.
+    # Those solves must be reported as failures, and nothing else may fail.
+    failed = sorted(table.loc[~table["success"], "hip_ratio"])
+    assert failed == ([1.0, 1.5, 2.0] if overrides else [])
+    assert table.loc[~table["success"], "height_m"].isna().all()
+    best = table.loc[table["height_m"].idxmax()]
+    assert best["hip_ratio"] == best_ratio
+    assert best["height_m"] == pytest.approx(height, rel=0.01)
+
+
+@pytest.mark.slow
+def test_seed_1dof_drop_is_a_discretization_effect():
+    """The paper's drop past g ~ 31 is in its Euler discretization, not the physics.
+
+    Under the paper's transcription the height halves between 31 and 31.5; solving the
+    same continuous problem accurately (Hermite-Simpson, checked by re-simulation)
+    gives a smooth curve through the same ratios.
+    """
+    seed = load_config("seed-1dof")
+    coarse = actuopt.sweep(seed, "30.5:32:0.5").set_index("hip_ratio")["height_m"]
+    assert coarse[31.5] < 0.6 * coarse[31.0]
+    accurate = load_config("seed-1dof", overrides=[
+        'task.transcription="hermite_simpson"', "task.intervals=100"])
+    fine = actuopt.sweep(accurate, "30.5:32:0.5").set_index("hip_ratio")
+    assert (fine["resim_error"] < 0.01).all()
+    heights = fine["height_m"]
+    assert heights[31.5] > 0.85 * heights[31.0]
+    assert heights[31.0] == pytest.approx(0.1144, rel=0.01)
+
+
+@pytest.mark.slow
+def test_seed_2dof_fine_grid_best_is_9_5():
+    table = actuopt.sweep(load_config("seed-2dof"), "7:15:0.5", "7:15:0.5")
+    assert table["success"].all()
+    best = table.loc[table["height_m"].idxmax()]
+    assert (best["hip_ratio"], best["knee_ratio"]) == (9.5, 9.5)
+    # The paper's failed jump at hip 11 / knee 8.5 does not occur: it jumps normally.
+    odd = table[(table["hip_ratio"] == 11.0) & (table["knee_ratio"] == 8.5)].iloc[0]
+    assert "no_jump" not in odd["flags"]
+    assert odd["height_m"] > 0.95 * np.median(table["height_m"])
