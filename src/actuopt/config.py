@@ -141,7 +141,9 @@ class SolverConfig(_Section):
     tol: Positive = 1e-8
     disagreement: Positive = 0.01  # relative spread of start heights flagged `multimodal`
     accuracy: Positive = 0.01  # re-simulation error above which a design is a discretization artefact
-    refine: Literal["anomalies", "all", "none"] = "anomalies"  # which designs get an accurate re-solve
+    # Which designs are re-solved on a finer mesh (an accurate transcription for backward
+    # Euler): those failing the re-simulation check, only no_jump anomalies, all, none.
+    refine: Literal["failed_checks", "anomalies", "all", "none"] = "failed_checks"
 
     @model_validator(mode="after")
     def _some_start(self):

@@ -91,12 +91,16 @@ def sweep_summary(sweep) -> dict:
         "fingerprint": sweep.config.fingerprint(),
         "config": sweep.config.model_dump(mode="json"),
     }
+    keys = ("hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stance_time_s",
+            "resim_height_m", "resim_error", "refined_height_m", "refined_resim_error",
+            "checked_height_m", "flags", "artefact", "status")
     if best is not None:
-        summary["best"] = {k: best.get(k) for k in (
-            "hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stance_time_s",
-            "resim_height_m", "resim_error", "flags", "artefact", "status")}
-        checked = ok[ok["resim_error"] <= sweep.config.solver.accuracy]
-        summary["checked_designs"] = int(len(checked))
+        # `best`: the optimizer's best height; `best_checked`: the best height that
+        # passed its re-simulation check (after refinement), the answer to rely on.
+        summary["best"] = {k: best.get(k) for k in keys}
+        checked = sweep.best_checked
+        summary["best_checked"] = None if checked is None else {k: checked.get(k) for k in keys}
+        summary["checked_designs"] = int(table["checked_height_m"].notna().sum())
         flagged = {}
         for flags in ok["flags"].fillna(""):
             for flag in filter(None, flags.split(";")):

@@ -42,9 +42,13 @@ def height_curve(table, path, title=""):
     ax.plot(ok["hip_ratio"], ok["height_m"], color=JOINT_COLOURS["hip"], label="optimized")
     if ok["resim_height_m"].notna().any():
         ax.plot(ok["hip_ratio"], ok["resim_height_m"], ":", color="0.3", label="re-simulated")
-    if "refined_height_m" in ok and ok["refined_height_m"].notna().any():
+    if ok["refined_height_m"].notna().any():
         ax.plot(ok["hip_ratio"], ok["refined_height_m"], "s", ms=4, color="0.1",
-                label="accurate re-solve")
+                label="re-solved on a finer mesh")
+    unchecked = ok[ok["checked_height_m"].isna()]
+    if len(unchecked) and len(unchecked) < len(ok):
+        ax.plot(unchecked["hip_ratio"], unchecked["height_m"], ".", color="0.5",
+                label="failed the re-simulation check")
     flagged = ok[ok["flags"].str.contains("no_jump|double_jump|multimodal", na=False)]
     ax.plot(flagged["hip_ratio"], flagged["height_m"], "o", mfc="none", color="k",
             label="flagged")
@@ -89,6 +93,10 @@ def height_map(table, contour_path, surface_path, title=""):
             label="flagged")
     failed = table[~table["success"]]
     ax.plot(failed["hip_ratio"], failed["knee_ratio"], "x", color="red", label="failed")
+    unchecked = ok[ok["checked_height_m"].isna()]
+    if len(unchecked) and len(unchecked) < len(ok):
+        ax.plot(unchecked["hip_ratio"], unchecked["knee_ratio"], ".", color="0.6", ms=3,
+                label="failed the re-simulation check")
     if best is not None:
         ax.plot(best["hip_ratio"], best["knee_ratio"], "*", color="orange", ms=14,
                 label=f"best ({best['hip_ratio']:g}, {best['knee_ratio']:g}): {best['height_m']:.3f} m")

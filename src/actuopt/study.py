@@ -35,6 +35,9 @@ def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, pr
 STUDIES = [
     ("seed-1dof", "seed-1dof", [], "1:40:0.5", None),
     ("seed-1dof-payload", "seed-1dof", ["leg.body_mass=1.315"], "1:40:0.5", None),
+    # The same continuous problem as seed-1dof, transcribed accurately.
+    ("seed-1dof-accurate", "seed-1dof", ['task.transcription="hermite_simpson"',
+                                         "task.intervals=100"], "1:40:0.5", None),
     ("seed-2dof-coarse", "seed-2dof", [], "1:30:2", "1:30:2"),
     ("seed-2dof-fine", "seed-2dof", [], "7:15:0.5", "7:15:0.5"),
     ("mini-cheetah-1dof", "mini-cheetah-1dof", [], "1:40:0.5", None),
@@ -43,15 +46,23 @@ STUDIES = [
 ]
 
 
-def _best_text(result: SweepResult) -> str:
-    best = result.best
+def _ratio(result) -> str:
+    if np.isnan(result["knee_ratio"]):
+        return f"{result['hip_ratio']:g}"
+    return f"{result['hip_ratio']:g}/{result['knee_ratio']:g}"
+
+
+def _best_text(sweep: SweepResult) -> str:
+    best, checked = sweep.best, sweep.best_checked
     if best is None:
         return "no design solved"
-    ratio = f"{best['hip_ratio']:g}" if np.isnan(best["knee_ratio"]) else \
-        f"{best['hip_ratio']:g}/{best['knee_ratio']:g}"
-    checked = "passes" if best["resim_error"] <= result.config.solver.accuracy else "FAILS"
-    return (f"{ratio:>10s}  {best['height_m']:.3f} m  (re-simulated {best['resim_height_m']:.3f} m, "
-            f"{100 * best['resim_error']:.1f}% error: {checked} the 1% check)")
+    text = (f"best {_ratio(best):>9s} {best['height_m']:.3f} m "
+            f"(re-simulated {best['resim_height_m']:.3f} m, {100 * best['resim_error']:.1f}% off)")
+    n = int(sweep.table["checked_height_m"].notna().sum())
+    if checked is None:
+        return text + f"; no design passed the {100 * sweep.config.solver.accuracy:g}% check"
+    return text + (f"; best checked {_ratio(checked)} {checked['checked_height_m']:.3f} m "
+                   f"({n}/{len(sweep.table)} designs checked)")
 
 
 def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES) -> str:
@@ -78,17 +89,17 @@ def _comparison(found: dict) -> list[str]:
     """Seed vs physical, stated from the numbers."""
     lines = []
     for seed, physical in (("seed-1dof", "mini-cheetah-1dof"),
+                           ("seed-1dof", "seed-1dof-accurate"),
                            ("seed-2dof-fine", "mini-cheetah-2dof-fine")):
         if seed not in found or physical not in found:
             continue
-        a, b = found[seed].best, found[physical].best
+        a = found[seed].best
+        b = found[physical].best_checked or found[physical].best
         if a is None or b is None:
             continue
-        def ratio(r):
-            return f"{r['hip_ratio']:g}" if np.isnan(r["knee_ratio"]) else \
-                f"{r['hip_ratio']:g}/{r['knee_ratio']:g}"
-        change = "the same" if ratio(a) == ratio(b) else f"{ratio(b)} instead of {ratio(a)}"
+        height_b = b["checked_height_m"] if b["checked_height_m"] == b["checked_height_m"] else b["height_m"]
+        change = "the same" if _ratio(a) == _ratio(b) else f"{_ratio(b)} instead of {_ratio(a)}"
         lines.append(f"{physical} vs {seed}: best ratio {change}; height "
-                     f"{b['height_m']:.3f} m vs {a['height_m']:.3f} m "
-                     f"({100 * (b['height_m'] / a['height_m'] - 1):+.0f}%)")
+                     f"{height_b:.3f} m vs {a['height_m']:.3f} m "
+                     f"({100 * (height_b / a['height_m'] - 1):+.0f}%)")
     return lines

@@ -9,8 +9,11 @@ flags (``no_jump``) and artefact diagnosis:
   problem than the one reported (the start names are listed in ``trapped_starts``);
 * ``discretization``: the re-simulated height differs from the optimizer's by more
   than ``solver.accuracy``; the continuous-time answer differs from the discrete one.
-  Anomalous designs (``no_jump``) are re-solved with an accurate transcription and
-  that height is reported as ``refined_height_m``.
+
+Designs that fail the check (``solver.refine = "failed_checks"``) or are anomalous
+(``no_jump``) are re-solved on a finer mesh (``refined_height_m``, with its own check).
+``checked_height_m`` is the height that passed its check, if any: the sweep's answer
+(:attr:`SweepResult.best_checked`) is chosen among those.
 """
 
 from __future__ import annotations
@@ -31,7 +34,8 @@ from actuopt.config import Config
 from actuopt.errors import ConfigError
 from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult
 
-COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m"]
+COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_resim_error",
+                             "checked_height_m"]
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 
 
@@ -73,6 +77,15 @@ class SweepResult:
         if ok.empty:
             return None
         row = ok.loc[ok["height_m"].idxmax()]
+        return self.results[_key(row["hip_ratio"], row["knee_ratio"])]
+
+    @property
+    def best_checked(self) -> JumpResult | None:
+        """The best design among those whose height passed the re-simulation check."""
+        checked = self.table[self.table["checked_height_m"].notna()]
+        if checked.empty:
+            return None
+        row = checked.loc[checked["checked_height_m"].idxmax()]
         return self.results[_key(row["hip_ratio"], row["knee_ratio"])]
 
 
@@ -124,6 +137,10 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
                 solve_at(i, j, -1)
     outcomes = {key: [(r.start, r.success, _height(solver, results[key], r)) for r in attempt]
                 for key, attempt in runs.items()}
+    mode, accuracy = config.solver.refine, config.solver.accuracy
+    if mode in ("failed_checks", "all"):
+        _refine(config, results, [k for k, r in results.items() if r["success"] and (
+            mode == "all" or not r["resim_error"] <= accuracy)])
     return results, raws, outcomes
 
 
@@ -184,8 +201,10 @@ def run_sweep(config: Config, hips, knees=None,
         _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values))
     shape = (len(hips), len(knee_values))
     _cross_design_flags(config, results, shape)
+    if config.solver.refine in ("anomalies", "failed_checks"):
+        _refine(config, results, [k for k, r in results.items()
+                                  if "no_jump" in r["flags"] and "refined_height_m" not in r])
     _diagnose(config, results, outcomes)
-    _refine_anomalies(config, results, hips, knee_values)
 
     table = pd.DataFrame([_row(results[(i, j)]) for i in range(shape[0])
                           for j in range(shape[1])], columns=COLUMNS + ["success"])
@@ -245,47 +264,52 @@ def _cross_design_flags(config: Config, results: dict, shape):
 
 
 def _diagnose(config: Config, results: dict, outcomes: dict):
+    """Artefact kinds, trapped starts, and the height that passed its check."""
     accuracy = config.solver.accuracy
     for key, result in results.items():
+        result.setdefault("refined_height_m", math.nan)
+        result.setdefault("refined_resim_error", math.nan)
         result["trapped_starts"] = ""
-        result["refined_height_m"] = math.nan
+        result["checked_height_m"] = math.nan
         if not result["success"]:
             continue
         best = result["height_m"]
-        tried = outcomes[key]
-        trapped = sorted({start for start, ok, height in tried
+        trapped = sorted({start for start, ok, height in outcomes[key]
                           if ok and height < best * (1 - config.solver.disagreement)})
         result["trapped_starts"] = ";".join(trapped)
-        kinds = []
-        if trapped:
-            kinds.append("local_optimum")
-        if not result["resim_error"] <= accuracy:
+        kinds = ["local_optimum"] if trapped else []
+        if result["resim_error"] <= accuracy:
+            result["checked_height_m"] = best
+        else:
             kinds.append("discretization")
+            if result["refined_resim_error"] <= accuracy:
+                result["checked_height_m"] = result["refined_height_m"]
         result["artefact"] = ";".join(kinds)
 
 
-def accurate_config(config: Config) -> Config:
-    """The same continuous problem under an accurate transcription (Hermite-Simpson)."""
-    task = config.task.model_copy(update={"transcription": "hermite_simpson",
-                                          "intervals": max(config.task.intervals // 2, 60)})
-    return config.model_copy(update={"task": task})
+def refinement_config(config: Config) -> Config:
+    """The same continuous problem on a finer mesh.
 
-
-def _refine_anomalies(config: Config, results: dict, hips, knee_values):
-    if config.solver.refine == "none":
-        return
-    targets = [k for k, r in results.items()
-               if config.solver.refine == "all" or "no_jump" in r["flags"]]
-    if not targets:
-        return
-    if config.task.transcription == "hermite_simpson" and config.solver.refine != "all":
-        refined_solver = DesignSolver(config.model_copy(update={"task": config.task.model_copy(
-            update={"intervals": 2 * config.task.intervals})}))
+    Collocation: twice the intervals. Backward Euler (the paper's): Hermite-Simpson,
+    which is accurate at far fewer intervals.
+    """
+    task = config.task
+    if task.transcription == "backward_euler":
+        update = {"transcription": "hermite_simpson", "intervals": max(task.intervals // 2, 60)}
     else:
-        refined_solver = DesignSolver(accurate_config(config))
-    for key in targets:
+        update = {"intervals": 2 * task.intervals}
+    return config.model_copy(update={"task": task.model_copy(update=update)})
+
+
+def _refine(config: Config, results: dict, keys):
+    """Re-solve ``keys`` on the refined mesh; record the height and its check."""
+    if not keys:
+        return
+    solver = DesignSolver(refinement_config(config))
+    for key in keys:
         result = results[key]
         knee = None if math.isnan(result["knee_ratio"]) else result["knee_ratio"]
-        refined, _ = refined_solver.solve(result["hip_ratio"], knee)
-        if refined["success"] and refined["resim_error"] <= config.solver.accuracy:
-            result["refined_height_m"] = refined["height_m"]
+        refined, _ = solver.solve(result["hip_ratio"], knee)
+        result["refined_height_m"] = refined["height_m"] if refined["success"] else math.nan
+        result["refined_resim_error"] = refined["resim_error"] if refined["success"] else math.nan
+        result["solve_time_s"] += refined["solve_time_s"]

@@ -1,0 +1,72 @@
+"""Sweeps: ranges, continuation, refinement and the checked answer."""
+
+import math
+
+import numpy as np
+import pytest
+
+import actuopt
+from actuopt.config import load_config
+from actuopt.errors import ConfigError
+from actuopt.sweep import parse_range, refinement_config, run_sweep
+
+
+@pytest.mark.parametrize("text, values", [
+    ("1:2:0.5", [1.0, 1.5, 2.0]),
+    ("7:15:0.5", list(np.arange(7, 15.01, 0.5))),
+    ("3", [3.0]),
+    ("0.1:0.3:0.1", [0.1, 0.2, 0.3]),
+])
+def test_parse_range(text, values):
+    assert np.allclose(parse_range(text), values)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("1:2", "malformed"), ("a:b:c", "malformed"), ("2:1:0.5", "STOP is below START"),
+    ("1:2:-1", "STEP must be positive"), ("0:2:1", "must be positive"), ("-4", "must be positive"),
+])
+def test_parse_range_errors(text, message):
+    with pytest.raises(ConfigError, match=message):
+        parse_range(text)
+
+
+def test_refinement_of_the_paper_euler_is_hermite_simpson():
+    refined = refinement_config(load_config("seed-2dof"))
+    assert (refined.task.transcription, refined.task.intervals) == ("hermite_simpson", 125)
+    physical = refinement_config(load_config("mini-cheetah-1dof"))
+    assert (physical.task.transcription, physical.task.intervals) == ("hermite_simpson", 80)
+
+
+def test_checked_height_is_the_height_that_passed_its_check():
+    # A deliberately coarse mesh, so that some designs fail the check and get refined.
+    config = load_config("mini-cheetah-1dof", overrides=["task.intervals=6"])
+    sweep = run_sweep(config, [6.0, 9.0, 12.0], workers=1)
+    table = sweep.table
+    accuracy = config.solver.accuracy
+    assert (table["resim_error"] > accuracy).any(), "the coarse mesh should fail somewhere"
+    for _, row in table.iterrows():
+        if row["resim_error"] <= accuracy:
+            assert row["checked_height_m"] == row["height_m"]
+            assert "discretization" not in row["artefact"]
+        else:
+            assert "discretization" in row["artefact"]
+            assert not math.isnan(row["refined_height_m"])
+            if row["refined_resim_error"] <= accuracy:
+                assert row["checked_height_m"] == row["refined_height_m"]
+            else:
+                assert math.isnan(row["checked_height_m"])
+    best = sweep.best_checked
+    assert best is None or best["checked_height_m"] == table["checked_height_m"].max()
+
+
+def test_parallel_blocks_equal_one_process():
+    config = load_config("mini-cheetah-1dof")
+    one = run_sweep(config, [8.0, 10.0, 12.0, 14.0], workers=1).table
+    two = run_sweep(config, [8.0, 10.0, 12.0, 14.0], workers=2).table
+    assert np.allclose(one["height_m"], two["height_m"], rtol=1e-4)
+
+
+def test_continuation_counts_its_starts():
+    table = actuopt.sweep(load_config("mini-cheetah-1dof"), [8.0, 10.0, 12.0])
+    # Two cold starts each; neighbours add continuation starts in both passes.
+    assert list(table["starts"]) == [3, 4, 3]
