@@ -32,6 +32,8 @@ def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, pr
 
 # The paper's studies (Sec. IV): 1DoF 1:40 step 0.5 (Fig. 10; the paper's text says
 # 0 to 40 step 1, its code sweeps 0.5 steps); 2DoF coarse 1:30:2 then fine 7:15:0.5.
+# A fine grid given as "around:NAME" is centred (+-4, step 0.5) on the best checked
+# design of study NAME, as the paper centred its fine grid on its coarse optimum.
 STUDIES = [
     ("seed-1dof", "seed-1dof", [], "1:40:0.5", None),
     ("seed-1dof-payload", "seed-1dof", ["leg.body_mass=1.315"], "1:40:0.5", None),
@@ -42,7 +44,8 @@ STUDIES = [
     ("seed-2dof-fine", "seed-2dof", [], "7:15:0.5", "7:15:0.5"),
     ("mini-cheetah-1dof", "mini-cheetah-1dof", [], "1:40:0.5", None),
     ("mini-cheetah-2dof-coarse", "mini-cheetah-2dof", [], "1:30:2", "1:30:2"),
-    ("mini-cheetah-2dof-fine", "mini-cheetah-2dof", [], "7:15:0.5", "7:15:0.5"),
+    ("mini-cheetah-2dof-fine", "mini-cheetah-2dof", [], "around:mini-cheetah-2dof-coarse",
+     "around:mini-cheetah-2dof-coarse"),
 ]
 
 
@@ -73,8 +76,9 @@ def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES) -
         for name, preset, overrides, hip, knee in studies:
             config = load_config(preset, overrides=overrides)
             config = config.model_copy(update={"name": name})
-            result = run_sweep(config, parse_range(hip), parse_range(knee) if knee else None,
-                               progress)
+            hips, knees = (_grid(text, found, joint) if text else None
+                           for text, joint in ((hip, "hip_ratio"), (knee, "knee_ratio")))
+            result = run_sweep(config, hips, knees, progress)
             folder = stage / name
             folder.mkdir()
             write_sweep(result, folder, figures)
@@ -83,6 +87,16 @@ def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES) -
         lines += ["", *_comparison(found)]
         (stage / "summary.txt").write_text("\n".join(lines) + "\n")
     return "\n".join(lines)
+
+
+def _grid(text: str, found: dict, joint: str):
+    if not text.startswith("around:"):
+        return parse_range(text)
+    centre = found[text.removeprefix("around:")]
+    best = centre.best_checked or centre.best
+    middle = best[joint]
+    low = max(0.5, middle - 4.0)
+    return parse_range(f"{low:g}:{low + 8.0:g}:0.5")
 
 
 def _comparison(found: dict) -> list[str]:

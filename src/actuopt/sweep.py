@@ -221,6 +221,7 @@ def _check_ratios(values, joint):
 def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
     """Continuation across block edges: each edge row starts from the row next to it."""
     solver = DesignSolver(config)
+    replaced = []
     for left, right in zip(blocks[:-1], blocks[1:]):
         for i, neighbour in ((int(left[-1]), int(right[0])), (int(right[0]), int(left[-1]))):
             for j in range(n_knee):
@@ -241,8 +242,12 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
                     new["solve_time_s"] = result["solve_time_s"] + attempt.solve_time
                     new["start_heights"] = {**result["start_heights"], "continuation": height}
                     results[(i, j)], raws[(i, j)] = new, new_raw
+                    replaced.append((i, j))
                 else:
                     result["starts"] = len(outcomes[(i, j)])
+    if config.solver.refine in ("failed_checks", "all"):
+        _refine(config, results, [k for k in replaced if config.solver.refine == "all"
+                                  or not results[k]["resim_error"] <= config.solver.accuracy])
 
 
 def _row(result: JumpResult) -> dict:
