@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
 
 from actuopt.config import Config  # noqa: E402
-from actuopt.model import GRAVITY  # noqa: E402
+from actuopt.model import GRAVITY, PARAMETERS  # noqa: E402
 from actuopt.motor import envelope_polygon  # noqa: E402
 from actuopt.task import JumpTask  # noqa: E402
 
@@ -179,7 +179,7 @@ def jump_frames(result, config: Config, fps=30):
     model = task.model
     knee = None if task.dof == 1 else result["knee_ratio"]
     p = task.parameters(result["hip_ratio"], knee)
-    mp = p[:12]
+    mp = p[: len(PARAMETERS)]
     t_stance = np.asarray(result["t"])
     frame_t = np.arange(0, t_stance[-1], 1 / fps)
     angles = np.vstack([np.interp(frame_t, t_stance, row) for row in np.atleast_2d(result["angles"])])

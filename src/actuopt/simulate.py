@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from actuopt.model import GRAVITY
+from actuopt.model import GRAVITY, PARAMETERS
 from actuopt.motor import max_torque_at_speed
 from actuopt.task import TASK_PARAMETERS, JumpTask
 
@@ -13,7 +13,7 @@ RTOL, ATOL = 1e-10, 1e-10
 
 
 def _stance_rhs(task: JumpTask, parameters, torque_of_t):
-    model, mp = task.model, parameters[:12]
+    model, mp = task.model, parameters[: len(PARAMETERS)]
     n = task.dof
 
     def rhs(t, x):
@@ -33,7 +33,7 @@ def resimulate(task: JumpTask, transcription, raw, parameters) -> dict:
     the foot would have left the ground early).
     """
     stance = raw.stance_time
-    model, mp = task.model, parameters[:12]
+    model, mp = task.model, parameters[: len(PARAMETERS)]
     edges = transcription.node_fractions() * stance
     x = np.asarray(raw.states[:, 0], float)
     min_force = np.inf
@@ -75,7 +75,7 @@ def bang_bang_jump(task: JumpTask, hip: float, samples: int = 4000) -> dict:
         raise ValueError("the bang-bang oracle is for the 1DoF leg")
     parameters = task.parameters(hip)
     par = dict(zip(TASK_PARAMETERS, parameters))
-    motor, model, mp = task.motor, task.model, parameters[:12]
+    motor, model, mp = task.motor, task.model, parameters[: len(PARAMETERS)]
 
     def best_torque(x):
         speed = float(np.asarray(model.joint_speed(x)).ravel()[0])

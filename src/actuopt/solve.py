@@ -10,6 +10,7 @@ import numpy as np
 from scipy.optimize import OptimizeResult
 
 from actuopt.config import Config
+from actuopt.model import PARAMETERS
 from actuopt.motor import envelope_slack
 from actuopt.task import TASK_PARAMETERS, JumpTask
 from actuopt.transcription import TRANSCRIPTIONS, Guess, RawSolution, Transcription
@@ -95,8 +96,7 @@ class DesignSolver:
                               resim_min_ground_force_n=math.nan, best_start="",
                               start_spread=math.nan, bang_bang_fraction=math.nan,
                               foot_travel_m=math.nan, **base), None
-        objective = {id(r): r.objective for r in good}
-        best = max(good, key=lambda r: objective[id(r)])
+        best = max(good, key=lambda r: r.objective)
         height = task.height(best.states[:, -1], p)
         spread = (max(heights.values()) - min(heights.values())) / max(height, 1e-12)
         check = resimulate(task, self.transcription, best, p)
@@ -118,7 +118,7 @@ def time_series(tr: Transcription, raw: RawSolution, p) -> dict:
     """Time series on the node grid (torques and forces at their own grid too)."""
     task, model = tr.task, tr.task.model
     n = task.dof
-    mp = p[:12]
+    mp = p[: len(PARAMETERS)]
     t = tr.node_fractions() * raw.stance_time
     states = raw.states
     torque = tr.control_at(t, raw.controls, raw.stance_time)

@@ -76,13 +76,6 @@ class JumpTask:
             return ("upper",) if self.dof == 1 else ("upper", "lower")
         return ("both",) * self.dof
 
-    def structure_key(self) -> tuple:
-        """What a built nonlinear program depends on beyond its parameters."""
-        task = self.config.task
-        return (self.dof, self.convention, self.envelope, task.countermovement,
-                task.objective, self.free_time, task.transcription, task.intervals,
-                self.config.solver.max_iter, self.config.solver.tol)
-
     # ------------------------------------------------------------ numbers
     def parameters(self, hip: float, knee: float | None = None) -> np.ndarray:
         """Parameter vector of the design with gear ratios ``hip`` (and ``knee``)."""
