@@ -15,6 +15,11 @@ def _task(preset):
     return JumpTask(load_config(preset))
 
 
+def _total_mass(task):
+    leg = task.config.leg
+    return leg.body_mass + leg.thigh_mass + leg.shank_mass
+
+
 def _start(task, dof):
     p = task.parameters(9.0, 7.0 if dof == 2 else None)
     angles = [np.radians(50.0)] if dof == 1 else [np.radians(50.0), np.radians(125.0)]
@@ -63,8 +68,7 @@ def test_ground_force_holds_a_static_leg(preset, dof):
                            for e in np.eye(dof)])
     hold = np.linalg.solve(jac, -base)
     assert np.allclose(np.asarray(model.acceleration(x, hold, mp)).ravel(), 0, atol=1e-9)
-    leg = task.config.leg
-    weight = (leg.body_mass + leg.thigh_mass + leg.shank_mass) * GRAVITY
+    weight = _total_mass(task) * GRAVITY
     assert float(model.ground_force(x, hold, mp)) == pytest.approx(weight, rel=1e-9)
 
 
@@ -81,9 +85,8 @@ def test_ground_force_is_newtons_law_for_the_com(preset, dof):
     step = np.concatenate([x[dof:], accel])
     vz = [float(model.com(x + s * h * step, mp)[3]) for s in (-1, 1)]
     com_accel = (vz[1] - vz[0]) / (2 * h)
-    leg = task.config.leg
-    mass = leg.body_mass + leg.thigh_mass + leg.shank_mass
-    assert float(model.ground_force(x, u, mp)) == pytest.approx(mass * (GRAVITY + com_accel), rel=1e-5)
+    expected = _total_mass(task) * (GRAVITY + com_accel)
+    assert float(model.ground_force(x, u, mp)) == pytest.approx(expected, rel=1e-5)
 
 
 def test_physical_knee_torque_reacts_on_the_thigh():
