@@ -144,6 +144,16 @@ class SolverConfig(_Section):
     # Which designs are re-solved on a finer mesh (an accurate transcription for backward
     # Euler): those failing the re-simulation check, only no_jump anomalies, all, none.
     refine: Literal["failed_checks", "anomalies", "all", "none"] = "failed_checks"
+    # "chains": every start is solved cold at the first design of each grid row and then
+    # continued warm along the row (chains reaching the same solution are merged);
+    # "every_design": every start is solved cold at every design (slow; the core's way).
+    multistart: Literal["chains", "every_design"] = "chains"
+    # Warm starts (continuation) reuse the neighbour's multipliers and begin with a small
+    # barrier parameter; a failed warm start is retried cold.
+    warm_start: bool = True
+    # Compile the program to C (gcc) once per configuration: faster iterations, but the
+    # first solve of each configuration waits for the compiler (seconds to minutes).
+    jit: bool = False
 
     @model_validator(mode="after")
     def _some_start(self):

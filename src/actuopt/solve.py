@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 
@@ -41,15 +40,20 @@ ROW_KEYS = ("hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stan
             "foot_travel_m", "resim_min_ground_force_n", "artefact")
 
 
-@functools.lru_cache(maxsize=32)
-def _transcription_for(config: Config) -> Transcription:
-    task = JumpTask(config)
-    return TRANSCRIPTIONS[config.task.transcription](task, config.task.intervals)
+_PROGRAMS: dict[tuple, Transcription] = {}
 
 
 def transcription_for(config: Config) -> Transcription:
-    """The built program for this configuration, shared by all designs (built once)."""
-    return _transcription_for(config)
+    """The built program for this configuration's structure, built once per process.
+
+    Every number (gear ratios, masses, motor data, limits) is a parameter, so configs
+    that differ only in numbers share one program.
+    """
+    task = JumpTask(config)
+    key = task.structure()
+    if key not in _PROGRAMS:
+        _PROGRAMS[key] = TRANSCRIPTIONS[config.task.transcription](task, config.task.intervals)
+    return _PROGRAMS[key]
 
 
 class DesignSolver:
@@ -58,12 +62,16 @@ class DesignSolver:
     def __init__(self, config: Config):
         self.config = config
         self.transcription = transcription_for(config)
-        self.task = self.transcription.task
+        self.task = JumpTask(config)  # this config's numbers; the program is shared
 
-    def attempts(self, hip, knee=None, warm: tuple[Guess, ...] = ()) -> list[RawSolution]:
+    def attempts(self, hip, knee=None, warm: tuple[Guess, ...] = (),
+                 kinds: tuple[str, ...] | None = None) -> list[RawSolution]:
+        """Cold solves from each start in ``kinds`` (default: the configured ones), then
+        a warm solve from each guess in ``warm``."""
         p = self.task.parameters(hip, knee)
         tr = self.transcription
-        runs = [tr.solve(p, initial_guess(kind, tr, p)) for kind in self.config.solver.starts]
+        kinds = self.config.solver.starts if kinds is None else kinds
+        runs = [tr.solve(p, initial_guess(kind, tr, p)) for kind in kinds]
         runs += [tr.solve(p, guess) for guess in warm]
         return runs
 

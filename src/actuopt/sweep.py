@@ -102,22 +102,61 @@ def _neighbours(i, j, n_hip, n_knee, direction):
 
 
 def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, total=None):
-    """Forward and backward continuation passes over one block of grid rows."""
+    """Forward and backward continuation passes over one block of grid rows.
+
+    ``solver.multistart = "chains"``: each configured start is a continuation chain.
+    It is solved cold at the first design of every row (of the block, for a 1D grid),
+    then warm-started (primal and
+    dual) from its own solution at the previous design, so every start still tracks its
+    own basin across the grid at the price of a warm solve. Chains that reach the same
+    solution are merged: the solver is deterministic, so their futures are identical.
+    A chain whose solve fails restarts cold. ``"every_design"`` solves every start
+    cold at every design. Both add continuation from the best neighbours, forward and
+    then backward.
+    """
     solver = DesignSolver(config)
     shape = (len(hips), len(knee_values))
-    results, raws, runs = {}, {}, {}
+    results, raws, runs, chains = {}, {}, {}, {}
     continuation = config.solver.continuation
+    every_design = config.solver.multistart == "every_design"
     total = total or shape[0] * shape[1]
+
+    def forward_runs(i, j, p, warm):
+        # The chain runs along each row; a 1D grid is one row along the hip ratio.
+        previous = chains.get((i, j - 1) if j > 0 else (i - 1, j) if shape[1] == 1 else None)
+        kinds = config.solver.starts
+        if every_design or previous is None:
+            runs = solver.attempts(hips[i], knee_values[j])
+            assigned = dict(zip(kinds, runs))
+        else:
+            runs, solved, assigned = [], {}, {}
+            for kind in kinds:
+                source = previous.get(kind)
+                if source is None:  # this chain failed before: restart it cold
+                    run = solver.attempts(hips[i], knee_values[j], kinds=(kind,))[0]
+                elif id(source) in solved:  # merged chain: same solution as another
+                    run = solved[id(source)]
+                else:
+                    run = solver.transcription.solve(p, source.as_guess(kind))
+                    solved[id(source)] = run
+                assigned[kind] = run
+                if all(run is not r for r in runs):
+                    runs.append(run)
+        chains[(i, j)] = _merge_chains(assigned)
+        sources = {id(r) for r in (previous or {}).values()}
+        return runs + [solver.transcription.solve(p, g) for g, raw in warm
+                       if id(raw) not in sources]
 
     def solve_at(i, j, direction):
         hip, knee = hips[i], knee_values[j]
-        warm = tuple(raws[(a, b)].as_guess() for a, b in _neighbours(i, j, *shape, direction)
-                     if continuation and raws.get((a, b)) is not None)
+        p = solver.task.parameters(hip, knee)
+        warm = [(raws[(a, b)].as_guess(), raws[(a, b)])
+                for a, b in _neighbours(i, j, *shape, direction)
+                if continuation and raws.get((a, b)) is not None]
         if direction > 0:
-            attempt = solver.attempts(hip, knee, warm)
+            attempt = forward_runs(i, j, p, warm)
         else:  # backward pass: only the continuation starts, added to the earlier runs
-            attempt = [solver.transcription.solve(solver.task.parameters(hip, knee), g)
-                       for g in warm]
+            attempt = [solver.transcription.solve(p, g) for g, _ in warm]
         runs[(i, j)] = runs.get((i, j), []) + attempt
         t0 = time.perf_counter()
         result, raw = solver.assess(hip, knee, runs[(i, j)])
@@ -142,6 +181,25 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
         _refine(config, results, [k for k, r in results.items() if r["success"] and (
             mode == "all" or not r["resim_error"] <= accuracy)])
     return results, raws, outcomes
+
+
+def _merge_chains(assigned: dict) -> dict:
+    """Start kind -> its chain's solution at this design; equal solutions share one."""
+    chains, distinct = {}, []
+    for kind, run in assigned.items():
+        if not run.success:
+            continue
+        same = next((d for d in distinct if _same_solution(d, run)), None)
+        if same is None:
+            distinct.append(run)
+        chains[kind] = same or run
+    return chains
+
+
+def _same_solution(a, b, tol=1e-6) -> bool:
+    return abs(a.objective - b.objective) <= tol * max(1.0, abs(a.objective)) \
+        and np.allclose(a.states, b.states, rtol=tol, atol=tol) \
+        and abs(a.stance_time - b.stance_time) <= tol
 
 
 def _height(solver, result, raw):

@@ -26,7 +26,7 @@ TASK_PARAMETERS = (
     PARAMETERS
     + MOTOR_PARAMETERS
     + ("thigh_min", "thigh_max", "shank_min", "shank_max", "start_thigh", "start_shank",
-       "stance_time", "min_stance_time", "max_stance_time")
+       "stance_time", "min_stance_time", "max_stance_time", "time_penalty")
 )
 
 
@@ -105,8 +105,16 @@ class JumpTask:
             "stance_time": task.max_stance_time if self.free_time else task.stance_time,
             "min_stance_time": task.min_stance_time,
             "max_stance_time": task.max_stance_time,
+            "time_penalty": task.time_penalty if self.free_time else 0.0,
         }
         return np.array([float(values[k]) for k in TASK_PARAMETERS])
+
+    def structure(self) -> tuple:
+        """What shapes the program (everything else is a parameter value)."""
+        task, solver = self.config.task, self.config.solver
+        return (self.dof, self.convention, self.envelope, self.free_time,
+                task.countermovement, task.objective, task.transcription, task.intervals,
+                task.mesh_grading, solver.max_iter, solver.tol, solver.warm_start, solver.jit)
 
     # ------------------------------------------------------------ symbolic pieces
     @staticmethod

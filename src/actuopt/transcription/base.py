@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
@@ -21,6 +21,8 @@ class Guess:
     stance_time: float
     name: str
     multipliers: np.ndarray | None = None  # constraint multipliers, for warm starts
+    extra: dict = field(default_factory=dict)  # values of transcription-specific variables
+    parameters: np.ndarray | None = None  # the design's parameters (to complete a guess)
 
 
 @dataclass
@@ -41,7 +43,8 @@ class RawSolution:
     extra: dict = field(default_factory=dict)
 
     def as_guess(self, name: str = "continuation") -> Guess:
-        return Guess(self.states, self.controls, self.stance_time, name, self.multipliers)
+        return Guess(self.states, self.controls, self.stance_time, name, self.multipliers,
+                     dict(self.extra))
 
 
 class Transcription(ABC):
@@ -80,19 +83,12 @@ class Transcription(ABC):
         if terminal.numel():
             opti.subject_to(terminal >= 0)
         self.objective = task.objective(self.states[:, -1], self.p)
-        # Price on stance time (free-time problems only); a parameter, so that a solve can
-        # search with a large price and then polish with the configured one.
-        self.time_penalty = opti.parameter()
+        # Price on stance time (free-time problems only).
         cost = -self.objective
         if task.free_time:
-            cost = cost + self.time_penalty * self.stance_time
+            cost = cost + par["time_penalty"] * self.stance_time
         opti.minimize(cost)
-        solver = task.config.solver
-        opti.solver(
-            "ipopt",
-            {"expand": True, "print_time": False, "error_on_fail": False},
-            {"print_level": 0, "sb": "yes", "max_iter": solver.max_iter, "tol": solver.tol},
-        )
+        self._build_solvers()
 
     # ------------------------------------------------------------ subclass hooks
     @abstractmethod
@@ -151,42 +147,94 @@ class Transcription(ABC):
         return self.task.model.ground_force.map(x.shape[1])(x, u, self.model_p)
 
     # ------------------------------------------------------------ solving
-    def solve(self, parameters: np.ndarray, guess: Guess,
-              time_penalty: float | None = None) -> RawSolution:
+    def decision_variables(self) -> list:
+        """The program's variables in declaration order (subclasses may add their own)."""
+        return [self.states, self.controls] + ([self.stance_time] if self.task.free_time else [])
+
+    def extra_outputs(self) -> dict:
+        """Transcription-specific variables kept in a solution (for exact warm starts)."""
+        return {}
+
+    def initial_values(self, guess: Guess) -> list:
+        """Initial values for :meth:`decision_variables` from a guess on the node grid."""
+        return [guess.states, guess.controls] + ([guess.stance_time] if self.task.free_time else [])
+
+    def _build_solvers(self):
+        """Two Ipopt instances over the same functions: cold starts, and warm starts.
+
+        A warm start (a neighbour's solution and multipliers) begins near the optimum,
+        so it starts with a small barrier parameter and barely pushes the point off its
+        active bounds; a cold start needs Ipopt's default path.
+        """
         opti = self.opti
-        opti.set_value(self.p, parameters)
-        if time_penalty is None:
-            time_penalty = self.task.config.task.time_penalty
-        opti.set_value(self.time_penalty, time_penalty)
-        opti.set_initial(self.states, guess.states)
-        opti.set_initial(self.controls, guess.controls)
-        if self.task.free_time:
-            opti.set_initial(self.stance_time, guess.stance_time)
-        if guess.multipliers is not None:
-            opti.set_initial(opti.lam_g, guess.multipliers)
-        else:
-            opti.set_initial(opti.lam_g, np.zeros(opti.ng))
+        nlp = {"x": opti.x, "p": opti.p, "f": opti.f, "g": opti.g}
+        options = self.task.config.solver
+        plugin = {"expand": not options.jit, "print_time": False, "error_on_fail": False}
+        if options.jit:
+            # Compile the program's functions (and their derivatives) to C once per
+            # configuration; the structure is kept (mapped per-node functions), so the
+            # generated code stays small.
+            plugin.update(jit=True, compiler="shell",
+                          jit_options={"flags": ["-O2"], "verbose": False})
+        ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol}
+        warm = dict(ipopt, warm_start_init_point="yes", mu_init=1e-5,
+                    warm_start_bound_push=1e-7, warm_start_slack_bound_push=1e-7,
+                    warm_start_mult_bound_push=1e-7)
+        self._cold = ca.nlpsol("cold", "ipopt", nlp, dict(plugin, ipopt=ipopt))
+        self._warm = ca.nlpsol("warm", "ipopt", nlp, dict(plugin, ipopt=warm)) \
+            if options.warm_start else self._cold
+        variables = self.decision_variables()
+        self._pack = ca.Function("pack", variables, [opti.x])
+        self._bounds = ca.Function("bounds", [opti.p], [opti.lbg, opti.ubg])
+        outputs = [self.states, self.controls, self.stance_time, self.objective, self.ground_force]
+        self._extra_names = list(self.extra_outputs())
+        outputs += list(self.extra_outputs().values())
+        self._unpack = ca.Function("unpack", [opti.x, opti.p], outputs)
+        self.ng = opti.ng
+
+    def solve(self, parameters: np.ndarray, guess: Guess) -> RawSolution:
+        """Solve one design from ``guess``; with multipliers, as a warm start.
+
+        A warm start that fails is retried once from the same point as a cold start.
+        """
+        p = np.asarray(parameters, float)
+        lbg, ubg = (np.asarray(b).ravel() for b in self._bounds(p))
+        if guess.parameters is None:
+            guess = replace(guess, parameters=np.asarray(parameters, float))
+        x0 = np.asarray(self._pack(*self.initial_values(guess))).ravel()
         started = time.perf_counter()
-        try:
-            sol = opti.solve()
-            value = sol.value
-        except RuntimeError as exc:  # solver crashed outright (e.g. NaN in evaluation)
-            return self._failed(guess, str(exc).splitlines()[-1][:200],
-                                time.perf_counter() - started)
+        warm = guess.multipliers is not None and self._warm is not self._cold
+        attempts = [(self._warm, guess.multipliers)] if warm else []
+        attempts.append((self._cold, np.zeros(self.ng)))
+        iterations = 0
+        for solver, multipliers in attempts:
+            try:
+                out = solver(x0=x0, p=p, lbg=lbg, ubg=ubg, lam_g0=multipliers)
+            except RuntimeError as exc:  # solver crashed outright (e.g. NaN in evaluation)
+                status = str(exc).splitlines()[-1][:200]
+                stats = {}
+                continue
+            stats = solver.stats()
+            iterations += int(stats.get("iter_count", 0))
+            if stats.get("success", False):
+                break
         elapsed = time.perf_counter() - started
-        stats = opti.stats()
+        if not stats:
+            return self._failed(guess, status, elapsed)
+        states, controls, stance_time, objective, force, *extra = self._unpack(out["x"], p)
         return RawSolution(
             success=bool(stats.get("success", False)),
             status=str(stats.get("return_status", "unknown")),
-            iterations=int(stats.get("iter_count", -1)),
+            iterations=iterations,
             solve_time=elapsed,
-            objective=float(value(self.objective)),
-            states=np.atleast_2d(value(self.states)).reshape(self.states.shape),
-            controls=np.atleast_2d(value(self.controls)).reshape(self.controls.shape),
-            stance_time=float(value(self.stance_time)),
-            ground_force=np.atleast_1d(value(self.ground_force)).ravel(),
-            multipliers=np.atleast_1d(value(opti.lam_g)).ravel(),
+            objective=float(objective),
+            states=np.asarray(states).reshape(self.states.shape),
+            controls=np.asarray(controls).reshape(self.controls.shape),
+            stance_time=float(stance_time),
+            ground_force=np.asarray(force).ravel(),
+            multipliers=np.asarray(out["lam_g"]).ravel(),
             start=guess.name,
+            extra={name: np.asarray(v) for name, v in zip(self._extra_names, extra)},
         )
 
     def _failed(self, guess, status, elapsed):
@@ -194,4 +242,4 @@ class Transcription(ABC):
         return RawSolution(False, status, -1, elapsed, float("nan"),
                            nan(self.states.shape, np.nan), nan(self.controls.shape, np.nan),
                            float("nan"), nan(len(self.force_fractions()), np.nan),
-                           np.zeros(self.opti.ng), guess.name)
+                           np.zeros(self.ng), guess.name)

@@ -30,7 +30,15 @@ class HermiteSimpson(Transcription):
         u_nodes, u_mid = u, 0.5 * (u[:, :-1] + u[:, 1:])
         slope = self.vector_field(x, u_nodes)
         h = ca.repmat(self.steps, x.shape[0], 1)
-        x_mid = 0.5 * (x[:, :-1] + x[:, 1:]) + h / 8 * (slope[:, :-1] - slope[:, 1:])
+        # Separated form: the midpoint states are variables of their own, tied to the
+        # nodes by the Hermite interpolant. The same discrete problem as substituting
+        # them, but every vector-field evaluation is then a function of one point only,
+        # so the Hessian is sparser and far cheaper to evaluate.
+        self.midpoints = self.opti.variable(x.shape[0], self.intervals)
+        x_mid = self.midpoints
+        interpolant = 0.5 * (x[:, :-1] + x[:, 1:]) + h / 8 * (slope[:, :-1] - slope[:, 1:])
+        self._consistent_midpoints = interpolant
+        self.opti.subject_to(ca.vec(x_mid - interpolant) == 0)
         slope_mid = self.vector_field(x_mid, u_mid)
         defect = x[:, 1:] - x[:, :-1] - h / 6 * (slope[:, :-1] + 4 * slope_mid + slope[:, 1:])
         self.opti.subject_to(ca.vec(defect) == 0)
@@ -44,6 +52,26 @@ class HermiteSimpson(Transcription):
             columns += [force_nodes[:, k], force_mid[:, k]]
         columns.append(force_nodes[:, -1])
         return ca.horzcat(*columns)
+
+    def decision_variables(self):
+        return super().decision_variables() + [self.midpoints]
+
+    def initial_values(self, guess):
+        values = super().initial_values(guess)
+        midpoints = guess.extra.get("midpoints")
+        if midpoints is None:  # the Hermite midpoints of the guessed nodes
+            if not hasattr(self, "_midpoints_of"):
+                inputs = [self.states, self.controls, self.p]
+                inputs += [self.stance_time] if self.task.free_time else []
+                self._midpoints_of = ca.Function("midpoints", inputs,
+                                                 [self._consistent_midpoints])
+            args = [guess.states, guess.controls, guess.parameters]
+            args += [guess.stance_time] if self.task.free_time else []
+            midpoints = np.asarray(self._midpoints_of(*args))
+        return values + [midpoints]
+
+    def extra_outputs(self):
+        return {"midpoints": self.midpoints}
 
     def control_at(self, t, controls, stance_time):
         grid = self.node_fractions() * stance_time
