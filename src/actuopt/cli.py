@@ -111,7 +111,7 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, quiet):
         knee_text = f", knee {best['knee_ratio']:g}" if config.leg.dof == 2 else ""
         click.echo(f"best: hip {best['hip_ratio']:g}{knee_text}")
         _report_design(best)
-    click.echo(f"wrote {out}/results.csv, {out}/summary.json")
+    click.echo(f"wrote {out}/results.csv, {out}/summary.json, {out}/report.html")
 
 
 @cli.command()
@@ -124,6 +124,15 @@ def run(out, no_figures, quiet):
 
     text = run_default_study(Path(out), figures=not no_figures, progress=_progress(quiet))
     click.echo(text)
+
+
+@cli.command()
+@click.argument("folder", type=click.Path(file_okay=False))
+def report(folder):
+    """Write FOLDER/report.html for a sweep folder, or a run folder of several sweeps."""
+    from actuopt.report import write_report
+
+    click.echo(f"wrote {write_report(Path(folder))}")
 
 
 @cli.command("fit-motor")

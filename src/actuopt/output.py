@@ -7,6 +7,7 @@ import json
 import math
 import shutil
 import tempfile
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
@@ -87,6 +88,7 @@ def sweep_summary(sweep) -> dict:
         "solved": int(len(ok)),
         "failed": int((~table["success"]).sum()),
         "elapsed_s": sweep.elapsed_s,
+        "finished_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "version": __version__,
         "fingerprint": sweep.config.fingerprint(),
         "config": sweep.config.model_dump(mode="json"),

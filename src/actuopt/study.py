@@ -17,6 +17,10 @@ def write_sweep(result: SweepResult, folder: Path, figures=True):
     best = result.best
     if best is not None:
         write_json(folder / "best_solution.json", solution_record(best, result.config))
+    # The report (always written: it is one file and quick) reads only the folder.
+    from actuopt.report import sweep_series, write_series, write_sweep_report
+    write_series(sweep_series(result), folder)
+    write_sweep_report(folder)
     if figures:
         from actuopt.plots import sweep_figures
         sweep_figures(result, folder / "figures")
@@ -86,6 +90,8 @@ def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES) -
             lines.append(f"{name:26s} {_best_text(result)}")
         lines += ["", *_comparison(found)]
         (stage / "summary.txt").write_text("\n".join(lines) + "\n")
+        from actuopt.report import write_study_report
+        write_study_report(stage, COMPARISONS, with_studies=False)
     return "\n".join(lines)
 
 
@@ -99,12 +105,16 @@ def _grid(text: str, found: dict, joint: str):
     return parse_range(f"{low:g}:{low + 8.0:g}:0.5")
 
 
+# Pairs of studies set side by side: (seed formulation, the one compared with it).
+COMPARISONS = (("seed-1dof", "mini-cheetah-1dof"),
+               ("seed-1dof", "seed-1dof-accurate"),
+               ("seed-2dof-fine", "mini-cheetah-2dof-fine"))
+
+
 def _comparison(found: dict) -> list[str]:
     """Seed vs physical, stated from the numbers."""
     lines = []
-    for seed, physical in (("seed-1dof", "mini-cheetah-1dof"),
-                           ("seed-1dof", "seed-1dof-accurate"),
-                           ("seed-2dof-fine", "mini-cheetah-2dof-fine")):
+    for seed, physical in COMPARISONS:
         if seed not in found or physical not in found:
             continue
         a = found[seed].best

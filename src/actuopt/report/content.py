@@ -1,0 +1,298 @@
+"""What a sweep report says: parameters, the answer in words, envelopes, power.
+
+Everything here is read from the sweep folder alone (``results.csv``, ``summary.json``,
+``series.npz``), so a report can be rebuilt from any folder that ``actuopt sweep``
+wrote.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from actuopt.config import Config, build_config
+from actuopt.errors import ActuoptError
+from actuopt.motor import catalog, envelope_polygon
+from actuopt.report.series import DesignSeries, read_series, series_index
+
+# A design is within reach of the best when it loses at most this share of height.
+NEAR_BEST = 0.01
+NEXT_BEST_COUNT = 5
+# Flags that mark a design as suspicious in the plots (as in the PNG figures).
+WARNING_FLAGS = ("no_jump", "double_jump", "multimodal")
+TABLE_COLUMNS = ("hip_ratio", "knee_ratio", "height_m", "checked_height_m", "resim_height_m",
+                 "resim_error", "refined_height_m", "takeoff_velocity_mps", "stance_time_s",
+                 "bang_bang_fraction", "status", "flags", "artefact")
+
+
+@dataclass
+class SweepFolder:
+    folder: Path
+    table: pd.DataFrame  # results.csv plus `success`
+    summary: dict
+    config: Config
+    series: DesignSeries | None
+
+    @property
+    def dof(self) -> int:
+        return self.config.leg.dof
+
+    @property
+    def ranking_column(self) -> str:
+        """Checked heights when any design passed its check, else the optimizer's."""
+        checked = self.table["checked_height_m"].notna().any()
+        return "checked_height_m" if checked else "height_m"
+
+
+def read_sweep_folder(folder: Path) -> SweepFolder:
+    folder = Path(folder)
+    if not (folder / "results.csv").is_file():
+        raise ActuoptError(f"not a sweep folder: {folder} (no results.csv)")
+    if not (folder / "summary.json").is_file():
+        raise ActuoptError(f"not a sweep folder: {folder} (no summary.json)")
+    table = pd.read_csv(folder / "results.csv", keep_default_na=False, na_values=[""])
+    for column in ("status", "flags", "artefact"):
+        table[column] = table[column].fillna("").astype(str)
+    table["success"] = ~table["status"].str.startswith("failed")
+    summary = json.loads((folder / "summary.json").read_text())
+    return SweepFolder(folder, table, summary, build_config(summary["config"]),
+                       read_series(folder))
+
+
+# ---------------------------------------------------------------- header
+
+def parameter_tables(config: Config) -> dict[str, list[list[str]]]:
+    """Motor, leg and task parameters as (name, value, note) rows."""
+    motor = config.motor.motor()
+    motor_rows = [
+        ["motor", motor.name, motor.source],
+        ["envelope", config.motor.envelope, "box: torque and speed limits; line: and the voltage band"],
+        ["saturation torque Ts", f"{motor.saturation_torque:.4g} N·m", "motor side"],
+        ["free speed S", f"{motor.free_speed:.4g} rad/s", "motor side"],
+        ["line intercept b", f"{motor.line_intercept:.4g} N·m", "motor side"],
+        ["line slope m", f"{motor.line_slope:.4g} N·m·s/rad", ""],
+        ["rotor inertia Jr", f"{motor.rotor_inertia:.4g} kg·m²", ""],
+    ]
+    electrical = electrical_data(config)
+    if electrical:
+        motor_rows += [["torque constant Kt", f"{electrical['torque_constant']:.4g} N·m/A", ""],
+                       ["phase resistance R", f"{electrical['phase_resistance']:.4g} Ω", ""]]
+    leg = [[key, _text(value), ""] for key, value in config.leg.model_dump().items()]
+    task = [[key, _text(value), ""] for key, value in config.task.model_dump().items()]
+    solver = [[key, _text(value), ""] for key, value in config.solver.model_dump().items()]
+    return {"motor": motor_rows, "leg": leg, "task": task, "solver": solver}
+
+
+def _text(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_text(v) for v in value) + "]"
+    return str(value)
+
+
+def run_facts(sweep: SweepFolder) -> dict:
+    summary = sweep.summary
+    finished = summary.get("finished_utc")
+    if finished is None:  # folders written before the time was recorded
+        stamp = (sweep.folder / "summary.json").stat().st_mtime
+        finished = datetime.fromtimestamp(stamp, timezone.utc).isoformat(timespec="seconds") \
+            + " (file time)"
+    return {"preset": summary.get("preset", sweep.config.name),
+            "description": sweep.config.description,
+            "version": summary.get("version", "?"),
+            "fingerprint": summary.get("fingerprint", ""),
+            "finished": finished,
+            "elapsed": _duration(summary.get("elapsed_s")),
+            "designs": int(len(sweep.table)),
+            "solved": int(sweep.table["success"].sum())}
+
+
+def _duration(seconds) -> str:
+    if seconds is None:
+        return "?"
+    minutes, rest = divmod(float(seconds), 60)
+    hours, minutes = divmod(int(minutes), 60)
+    if hours:
+        return f"{hours} h {minutes} min"
+    return f"{minutes} min {rest:.0f} s" if minutes else f"{rest:.1f} s"
+
+
+# ---------------------------------------------------------------- the answer
+
+def ratio_text(row, dof: int) -> str:
+    if dof == 1:
+        return f"{row['hip_ratio']:g}"
+    return f"hip {row['hip_ratio']:g} / knee {row['knee_ratio']:g}"
+
+
+def ranked(sweep: SweepFolder) -> pd.DataFrame:
+    """Solved designs with a ranking height, best first."""
+    column = sweep.ranking_column
+    ok = sweep.table[sweep.table["success"] & sweep.table[column].notna()]
+    return ok.sort_values(column, ascending=False, kind="stable")
+
+
+def answer_sentences(sweep: SweepFolder) -> list[str]:
+    """The answer first, in words built from the numbers."""
+    table, dof, column = sweep.table, sweep.dof, sweep.ranking_column
+    order = ranked(sweep)
+    accuracy = 100 * sweep.config.solver.accuracy
+    if order.empty:
+        return [f"No design of the {len(table)} solved."]
+    best = order.iloc[0]
+    height = best[column]
+    lines = []
+    if column == "checked_height_m":
+        lines.append(f"Best design: {ratio_text(best, dof)}, {height:.3f} m "
+                     f"(passed the {accuracy:g}% re-simulation check; "
+                     f"{int(table[column].notna().sum())} of {len(table)} designs passed).")
+        top = table[table["success"]].sort_values("height_m", ascending=False).iloc[0]
+        if top[column] != top[column]:  # NaN: the optimizer's best failed its check
+            lines.append(f"The optimizer's highest design, {ratio_text(top, dof)} "
+                         f"({top['height_m']:.3f} m), failed its check "
+                         f"(re-simulated {top['resim_height_m']:.3f} m).")
+    else:
+        lines.append(f"Best design: {ratio_text(best, dof)}, {height:.3f} m by the optimizer; "
+                     f"no design passed the {accuracy:g}% re-simulation check, so no height "
+                     f"here is certified (re-simulated: {best['resim_height_m']:.3f} m).")
+    if len(order) > 1:
+        others = [f"{ratio_text(row, dof)} {row[column]:.3f} m "
+                  f"({100 * (row[column] / height - 1):+.1f}%)"
+                  for _, row in order.iloc[1:NEXT_BEST_COUNT].iterrows()]
+        lines.append("Next best: " + "; ".join(others) + ".")
+        near = order[order[column] >= (1 - NEAR_BEST) * height]
+        lines.append(f"{len(near)} design{'s' if len(near) != 1 else ''} within "
+                     f"{100 * NEAR_BEST:g}% of the best: " + span_text(near, dof) + ".")
+    failed = int((~table["success"]).sum())
+    flagged = table["flags"].str.contains("|".join(WARNING_FLAGS), regex=True).sum()
+    if failed or flagged:
+        lines.append(f"{failed} design{'s' if failed != 1 else ''} failed to solve; "
+                     f"{int(flagged)} flagged ({', '.join(WARNING_FLAGS)}).")
+    return lines
+
+
+def span_text(rows: pd.DataFrame, dof: int) -> str:
+    """Where ``rows`` lie: "ratio 9.5 to 11" (or "hip ..., knee ..." for 2DoF)."""
+    def extent(column):
+        low, high = rows[column].min(), rows[column].max()
+        return f"{low:g}" if low == high else f"{low:g} to {high:g}"
+
+    if dof == 1:
+        return f"ratio {extent('hip_ratio')}"
+    return f"hip {extent('hip_ratio')}, knee {extent('knee_ratio')}"
+
+
+def ridge(sweep: SweepFolder) -> list[dict]:
+    """For each hip ratio, the knee ratio with the highest ranking height (2DoF)."""
+    column = sweep.ranking_column
+    order = ranked(sweep)
+    if sweep.dof == 1 or order.empty:
+        return []
+    best_per_hip = order.loc[order.groupby("hip_ratio")[column].idxmax()]
+    return [{"hip_ratio": float(r["hip_ratio"]), "knee_ratio": float(r["knee_ratio"]),
+             "height_m": float(r[column])} for _, r in best_per_hip.iterrows()]
+
+
+# ---------------------------------------------------------------- envelopes, power
+
+def motor_envelopes(config: Config) -> list[dict]:
+    """Each joint's envelope at gear ratio 1 (motor side).
+
+    Through a gear g the joint sees speed / g and torque * g, and the shape keeps its
+    form, so the page scales these polygons for whichever design is shown.
+    """
+    from actuopt.task import JumpTask
+
+    task = JumpTask(config)
+    motor = task.motor
+    shapes = []
+    for sides in task.line_sides:
+        speed, torque = envelope_polygon(1.0, motor, "box")
+        shape = {"box": {"speed": speed.tolist(), "torque": torque.tolist()}, "line": None,
+                 "max_speed": motor.free_speed, "max_torque": motor.saturation_torque}
+        if config.motor.envelope == "line":
+            speed, torque = envelope_polygon(1.0, motor, "line", sides)
+            shape["line"] = {"speed": speed.tolist(), "torque": torque.tolist()}
+        shapes.append(shape)
+    return shapes
+
+
+def electrical_data(config: Config) -> dict | None:
+    """Kt and R of the motor, when it came from electrical data and its limits were kept."""
+    name = config.motor.catalog
+    entry = catalog().get(name, {}) if name else {}
+    # Overriding the speed or line limits breaks their link with Kt and R.
+    overridden = any(getattr(config.motor, k) is not None
+                     for k in ("free_speed", "line_intercept", "line_slope"))
+    if "torque_constant" not in entry or overridden:
+        return None
+    return {"torque_constant": entry["torque_constant"],
+            "phase_resistance": entry["phase_resistance"]}
+
+
+def copper_loss(config: Config) -> dict:
+    """Coefficient c of the copper loss c * tau_motor**2 [W], and how it was obtained.
+
+    The current is i = tau_motor / Kt, so the loss i**2 R = tau_motor**2 * R / Kt**2.
+    From electrical data R / Kt**2 is known. From the limit line alone (b = Kt V / R,
+    m = -Kt Ke / R) it follows for an ideal motor, whose power balance gives Kt = Ke in
+    SI units: then -m = Kt**2 / R and R / Kt**2 = 1 / |m|.
+    """
+    electrical = electrical_data(config)
+    if electrical:
+        coefficient = electrical["phase_resistance"] / electrical["torque_constant"] ** 2
+        how = (f"electrical power = mechanical power + copper loss i²R with i = τ_motor/Kt, "
+               f"from the motor's electrical data (R/Kt² = {coefficient:.4g} W/(N·m)²)")
+    else:
+        coefficient = 1.0 / abs(config.motor.motor().line_slope)
+        how = (f"electrical power = mechanical power + copper loss τ_motor²·R/Kt²; this motor "
+               f"is given by its limits only, so R/Kt² = 1/|m| = {coefficient:.4g} W/(N·m)² "
+               f"comes from the limit line's slope m = −Kt·Ke/R for an ideal motor (Kt = Ke). "
+               f"It is an estimate: give the motor's electrical data for the real value")
+    return {"coefficient": coefficient, "how": how, "estimate": electrical is None}
+
+
+# ---------------------------------------------------------------- the page's data
+
+def _column(values: pd.Series):
+    if not pd.api.types.is_numeric_dtype(values):
+        return [str(v) for v in values]
+    return [None if not math.isfinite(v) else float(f"{v:.6g}") for v in values.astype(float)]
+
+
+def sweep_page_data(sweep: SweepFolder) -> dict:
+    """Everything the sweep page draws, as JSON-ready data (series encoded apart)."""
+    table = sweep.table
+    order = ranked(sweep)
+    best = int(order.index[0]) if len(order) else None
+    columns = {c: _column(table[c]) for c in TABLE_COLUMNS}
+    columns["success"] = table["success"].astype(bool).tolist()
+    columns["warning"] = table["flags"].str.contains("|".join(WARNING_FLAGS)).tolist()
+    index = (series_index(sweep.series, table["hip_ratio"], table["knee_ratio"])
+             if sweep.series is not None else [None] * len(table))
+    top = [{"ratio": ratio_text(row, sweep.dof), "height_m": float(row[sweep.ranking_column]),
+            "loss_pct": float(100 * (1 - row[sweep.ranking_column] / order.iloc[0][sweep.ranking_column]))}
+           for _, row in order.iloc[:NEXT_BEST_COUNT].iterrows()]
+    return {
+        "kind": "sweep",
+        "dof": sweep.dof,
+        "facts": run_facts(sweep),
+        "parameters": parameter_tables(sweep.config),
+        "config_text": json.dumps(sweep.summary["config"], indent=1),
+        "answer": answer_sentences(sweep),
+        "top": top,
+        "ridge": ridge(sweep),
+        "ranking_column": sweep.ranking_column,
+        "best": best,
+        "table": columns,
+        "series_index": index,
+        "envelopes": motor_envelopes(sweep.config),
+        "power": copper_loss(sweep.config),
+    }

@@ -1,0 +1,470 @@
+"use strict";
+// actuopt report: draws the page from the JSON in #report-data with plotly.js.
+// A sweep page shows the overview (curve or map) and the details of one design, chosen
+// by a click; a study page sets the studies of `actuopt run` side by side.
+
+const DATA = JSON.parse(document.getElementById("report-data").textContent);
+const STYLE = DATA.style;
+const GRAVITY = 9.81;
+const PLOT_CONFIG = {responsive: true, displaylogo: false};
+const FPS = 60;
+
+// ------------------------------------------------------------------ page helpers
+
+function element(tag, attributes = {}, children = []) {
+  const node = document.createElement(tag);
+  for (const [key, value] of Object.entries(attributes)) {
+    if (key === "text") node.textContent = value;
+    else node.setAttribute(key, value);
+  }
+  for (const child of children) node.appendChild(child);
+  return node;
+}
+
+function section(title, children) {
+  const node = element("section", {}, [element("h2", {text: title}), ...children]);
+  document.getElementById("report").appendChild(node);
+  return node;
+}
+
+function plotDiv(id, small = false) {
+  return element("div", {id: id, class: small ? "plot small" : "plot"});
+}
+
+function tableOf(rows, header = null, className = "") {
+  const table = element("table", {class: className});
+  if (header) table.appendChild(element("tr", {}, header.map(h => element("th", {text: h}))));
+  for (const row of rows) table.appendChild(element("tr", {}, row.map(c => element("td", {text: String(c)}))));
+  return table;
+}
+
+function fmt(value, digits = 3) {
+  return value === null || value === undefined ? "–" : Number(value).toFixed(digits);
+}
+
+function joints(dof) { return dof === 1 ? ["hip"] : ["hip", "knee"]; }
+
+// ------------------------------------------------------------------ series
+
+// Series arrive as base64(gzip(float32 scales, int16 differences)); see page.py.
+async function decodeSeries(info) {
+  if (!info) return null;
+  const text = atob(info.base64);
+  const bytes = new Uint8Array(text.length);
+  for (let k = 0; k < text.length; k++) bytes[k] = text.charCodeAt(k);
+  const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
+  const buffer = await new Response(stream).arrayBuffer();
+  const rows = info.rows.length, samples = info.samples;
+  const scales = new Float32Array(buffer, 0, info.designs * rows);
+  const deltas = new Int16Array(buffer, 4 * info.designs * rows, info.designs * rows * samples);
+  return function design(index) {
+    const out = {};
+    info.rows.forEach((name, r) => {
+      const start = (index * rows + r) * samples, scale = scales[index * rows + r];
+      const values = new Array(samples);
+      let code = 0;
+      for (let k = 0; k < samples; k++) {
+        code = ((code + deltas[start + k]) << 16) >> 16;  // int16 wrap-around, as written
+        values[k] = code * scale;
+      }
+      out[name] = values;
+    });
+    return out;
+  };
+}
+
+// ------------------------------------------------------------------ header
+
+function drawHeader(facts) {
+  const rows = [["preset", facts.preset], ["description", facts.description],
+    ["designs", `${facts.designs} (${facts.solved} solved)`], ["finished", facts.finished],
+    ["run time", facts.elapsed], ["actuopt version", facts.version],
+    ["config fingerprint", facts.fingerprint]];
+  document.getElementById("facts").appendChild(tableOf(rows, null, "facts"));
+}
+
+function drawParameters() {
+  const grid = element("div", {class: "params-grid"});
+  for (const [name, rows] of Object.entries(DATA.parameters)) {
+    grid.appendChild(element("div", {}, [element("h3", {text: name}), tableOf(rows, null, "params")]));
+  }
+  const config = element("details", {}, [element("summary", {text: "resolved configuration (JSON)"}),
+    element("pre", {text: DATA.config_text})]);
+  section("Parameters", [grid, config]);
+}
+
+function drawAnswer() {
+  const box = element("div", {class: "answer", id: "answer"}, DATA.answer.map(s => element("p", {text: s})));
+  const children = [box];
+  if (DATA.top.length) {
+    children.push(tableOf(DATA.top.map(r => [r.ratio, fmt(r.height_m), fmt(-r.loss_pct, 2) + " %"]),
+      ["design", "height [m]", "vs best"]));
+  }
+  if (DATA.ridge.length) {
+    children.push(element("h3", {text: "Ridge: the best knee ratio for each hip ratio"}));
+    children.push(tableOf(DATA.ridge.map(r => [r.hip_ratio, r.knee_ratio, fmt(r.height_m)]),
+      ["hip ratio", "best knee ratio", "height [m]"]));
+  }
+  section("The answer", children);
+}
+
+// ------------------------------------------------------------------ overview
+
+const T = DATA.table || {};
+const designCount = T.hip_ratio ? T.hip_ratio.length : 0;
+const indices = [...Array(designCount).keys()];
+
+function hoverText(i) {
+  const ratio = DATA.dof === 1 ? `ratio ${T.hip_ratio[i]}` : `hip ${T.hip_ratio[i]}, knee ${T.knee_ratio[i]}`;
+  if (!T.success[i]) return `${ratio}<br>${T.status[i]}`;
+  return [ratio, `height ${fmt(T.height_m[i])} m`, `checked ${fmt(T.checked_height_m[i])} m`,
+    `re-simulated ${fmt(T.resim_height_m[i])} m (${fmt(100 * T.resim_error[i], 2)} % off)`,
+    `takeoff ${fmt(T.takeoff_velocity_mps[i], 2)} m/s, stance ${fmt(T.stance_time_s[i])} s`,
+    `flags: ${T.flags[i] || "none"}`, `artefact: ${T.artefact[i] || "none"}`, T.status[i]].join("<br>");
+}
+
+function pick(predicate) { return indices.filter(predicate); }
+
+function markerTrace(name, chosen, x, y, marker) {
+  return {type: "scatter", mode: "markers", name: name, x: chosen.map(x), y: chosen.map(y),
+    customdata: chosen, text: chosen.map(hoverText), hovertemplate: "%{text}<extra></extra>", marker: marker};
+}
+
+function heightOf(i) { return T.height_m[i]; }
+
+function drawCurve() {
+  section("Height vs gear ratio", [element("p", {class: "note",
+    text: "Click a design to show its details below. Failed designs sit at 0 (red ×); flagged ones are circled."}),
+    plotDiv("overview-curve")]);
+  const solved = pick(i => T.success[i]);
+  const x = i => T.hip_ratio[i];
+  const traces = [
+    {...markerTrace("optimized", solved, x, heightOf, {color: STYLE.joints.hip, size: 7}),
+      mode: "lines+markers", line: {color: STYLE.joints.hip}},
+    {type: "scatter", mode: "lines", name: "re-simulated", x: solved.map(x),
+      y: solved.map(i => T.resim_height_m[i]), line: {color: "#555", dash: "dot"}, hoverinfo: "skip"},
+    markerTrace("failed the re-simulation check", pick(i => T.success[i] && T.checked_height_m[i] === null),
+      x, heightOf, {color: "#888", size: 5}),
+    markerTrace("flagged", pick(i => T.warning[i]), x, heightOf,
+      {color: "black", size: 13, symbol: "circle-open"}),
+    markerTrace("failed", pick(i => !T.success[i]), x, () => 0, {color: "red", size: 10, symbol: "x"}),
+  ];
+  if (DATA.best !== null) traces.push(markerTrace("best", [DATA.best], x, i => T[DATA.ranking_column][i],
+    {color: "orange", size: 16, symbol: "star", line: {color: "black", width: 1}}));
+  traces.push({...markerTrace("shown below", [], x, heightOf,
+    {color: "rgba(0,0,0,0)", size: 18, line: {color: "black", width: 2}}), hoverinfo: "skip"});
+  Plotly.newPlot("overview-curve", traces, {
+    xaxis: {title: {text: "gear ratio"}}, yaxis: {title: {text: "jump height [m]"}},
+    margin: {t: 30}, hovermode: "closest", legend: {orientation: "h"}}, PLOT_CONFIG);
+  onDesignClick("overview-curve");
+}
+
+function grid() {
+  const hips = [...new Set(T.hip_ratio)].sort((a, b) => a - b);
+  const knees = [...new Set(T.knee_ratio)].sort((a, b) => a - b);
+  const z = knees.map(() => hips.map(() => null));
+  for (const i of indices) {
+    if (T.success[i]) z[knees.indexOf(T.knee_ratio[i])][hips.indexOf(T.hip_ratio[i])] = T.height_m[i];
+  }
+  return {hips, knees, z};
+}
+
+function drawMap() {
+  section("Height over (hip, knee)", [element("p", {class: "note",
+    text: "Optimizer heights. Click a design in the map or on the surface to show its details below."}),
+    element("div", {class: "row"}, [plotDiv("overview-contour"), plotDiv("overview-surface")])]);
+  const {hips, knees, z} = grid();
+  const hip = i => T.hip_ratio[i], knee = i => T.knee_ratio[i];
+  const low = Math.max(hips[0], knees[0]), high = Math.min(hips[hips.length - 1], knees[knees.length - 1]);
+  const traces = [
+    {type: "contour", x: hips, y: knees, z: z, colorscale: "Viridis", ncontours: 20,
+      colorbar: {title: {text: "height [m]"}}, hovertemplate: "hip %{x}, knee %{y}: %{z:.3f} m<extra></extra>"},
+    markerTrace("designs", indices, hip, knee, {color: "rgba(255,255,255,0.35)", size: 5}),
+    {type: "scatter", mode: "lines", name: "equal ratios", x: [low, high], y: [low, high],
+      line: {color: "black", dash: "dot"}, hoverinfo: "skip"},
+    {type: "scatter", mode: "lines+markers", name: "ridge (best knee per hip)",
+      x: DATA.ridge.map(r => r.hip_ratio), y: DATA.ridge.map(r => r.knee_ratio),
+      line: {color: "white", dash: "dash"}, marker: {size: 5, color: "white"}, hoverinfo: "skip"},
+    markerTrace("flagged", pick(i => T.warning[i]), hip, knee, {color: "white", size: 11, symbol: "circle-open"}),
+    markerTrace("failed", pick(i => !T.success[i]), hip, knee, {color: "red", size: 10, symbol: "x"}),
+    markerTrace("failed the re-simulation check", pick(i => T.success[i] && T.checked_height_m[i] === null),
+      hip, knee, {color: "#999", size: 4}),
+  ];
+  if (DATA.best !== null) traces.push(markerTrace("best", [DATA.best], hip, knee,
+    {color: "orange", size: 18, symbol: "star", line: {color: "black", width: 1}}));
+  traces.push({...markerTrace("shown below", [], hip, knee,
+    {color: "rgba(0,0,0,0)", size: 20, line: {color: "black", width: 2.5}}), hoverinfo: "skip"});
+  Plotly.newPlot("overview-contour", traces, {
+    xaxis: {title: {text: "hip gear ratio"}}, yaxis: {title: {text: "knee gear ratio"}},
+    margin: {t: 30}, height: 560, hovermode: "closest", legend: {orientation: "h", y: -0.22}}, PLOT_CONFIG);
+  onDesignClick("overview-contour");
+
+  const solved = pick(i => T.success[i]);
+  Plotly.newPlot("overview-surface", [
+    {type: "surface", x: hips, y: knees, z: z, colorscale: "Viridis", showscale: false,
+      hovertemplate: "hip %{x}, knee %{y}: %{z:.3f} m<extra></extra>"},
+    {type: "scatter3d", mode: "markers", name: "designs", x: solved.map(hip), y: solved.map(knee),
+      z: solved.map(heightOf), customdata: solved, text: solved.map(hoverText),
+      hovertemplate: "%{text}<extra></extra>", marker: {size: 2.5, color: "black"}},
+  ], {margin: {t: 10, l: 0, r: 0, b: 0}, height: 560, showlegend: false,
+    scene: {xaxis: {title: {text: "hip ratio"}}, yaxis: {title: {text: "knee ratio"}},
+      zaxis: {title: {text: "height [m]"}}}}, PLOT_CONFIG);
+  onDesignClick("overview-surface");
+}
+
+function nearestDesign(x, y) {
+  let best = null, distance = Infinity;
+  for (const i of indices) {
+    const d = (T.hip_ratio[i] - x) ** 2 + (DATA.dof === 1 ? 0 : (T.knee_ratio[i] - y) ** 2);
+    if (d < distance) { best = i; distance = d; }
+  }
+  return best;
+}
+
+function onDesignClick(id) {
+  document.getElementById(id).on("plotly_click", event => {
+    const point = event.points[0];
+    const index = Number.isInteger(point.customdata) ? point.customdata
+      : nearestDesign(point.x, DATA.dof === 1 ? 0 : point.y);
+    if (index !== null) selectDesign(index);
+  });
+}
+
+// ------------------------------------------------------------------ one design
+
+let designSeries = null;
+let animation = null;
+
+function drawDetailSections() {
+  const names = joints(DATA.dof);
+  section("Design details", [
+    element("p", {id: "detail-title"}),
+    element("h3", {text: "Torque–speed planes (joint side), coloured by time"}),
+    element("p", {class: "note", text: "Shading: the box (torque and speed limits)" +
+      (DATA.envelopes[0].line ? ", darker where the voltage band allows too; blue: unattainable." : "; blue: unattainable.")}),
+    element("div", {class: "row"}, names.map(j => plotDiv(`torque-speed-${j}`))),
+    element("h3", {text: "Time series over the stance"}),
+    element("div", {class: "row"}, ["angles", "speeds", "torques", "force", "power"].map(n => plotDiv(`series-${n}`, true))),
+    element("p", {class: "note", id: "power-note", text: `Power: mechanical = joint torque × joint speed (solid); ` +
+      `${DATA.power.how} (dashed).`}),
+    element("h3", {text: "The jump: stance from the solution, flight by projectile motion"}),
+    element("div", {class: "controls"}, [
+      element("button", {id: "play", type: "button", text: "Play"}),
+      element("input", {id: "time-slider", type: "range", min: "0", max: "0", value: "0", step: "1"}),
+      element("span", {id: "time-label"}),
+      element("label", {text: "speed "}, [element("select", {id: "speed"},
+        [["0.1", "0.1×"], ["0.25", "0.25×"], ["1", "1×"]].map(([v, t]) => element("option", {value: v, text: t})))]),
+    ]),
+    plotDiv("animation"),
+  ]);
+  document.getElementById("speed").value = "0.25";
+  document.getElementById("play").addEventListener("click", togglePlay);
+  document.getElementById("time-slider").addEventListener("input", event => {
+    stopPlaying();
+    showFrame(Number(event.target.value));
+  });
+}
+
+function gears(i) { return DATA.dof === 1 ? [T.hip_ratio[i]] : [T.hip_ratio[i], T.knee_ratio[i]]; }
+
+function selectDesign(i) {
+  const title = document.getElementById("detail-title");
+  const ratio = DATA.dof === 1 ? `gear ratio ${T.hip_ratio[i]}` : `hip ${T.hip_ratio[i]}, knee ${T.knee_ratio[i]}`;
+  const index = DATA.series_index[i];
+  if (!T.success[i] || index === null || !designSeries) {
+    title.textContent = `Design ${ratio}: ${T.success[i] ? "no time series stored" : T.status[i]}`;
+    return;
+  }
+  title.textContent = `Design ${ratio}: ${fmt(T.height_m[i])} m (checked ${fmt(T.checked_height_m[i])} m), ` +
+    `stance ${fmt(T.stance_time_s[i])} s, flags: ${T.flags[i] || "none"}` + (i === DATA.best ? " — the best design" : "");
+  const series = designSeries(index);
+  for (const id of ["overview-curve", "overview-contour"]) {
+    const div = document.getElementById(id);
+    if (!div) continue;
+    const last = div.data.length - 1;
+    const y = DATA.dof === 1 ? [T.height_m[i]] : [T.knee_ratio[i]];
+    Plotly.restyle(div, {x: [[T.hip_ratio[i]]], y: [y], customdata: [[i]]}, [last]);
+  }
+  joints(DATA.dof).forEach((joint, j) => drawTorqueSpeed(joint, j, gears(i)[j], series));
+  drawTimeSeries(series, gears(i));
+  setupAnimation(series, T.takeoff_velocity_mps[i]);
+}
+
+function drawTorqueSpeed(joint, j, gear, series) {
+  const shape = DATA.envelopes[j];
+  const spanSpeed = 1.15 * shape.max_speed / gear, spanTorque = 1.15 * shape.max_torque * gear;
+  const polygon = (points, colour, name) => ({type: "scatter", mode: "lines", fill: "toself", name: name,
+    x: points.speed.map(w => w / gear), y: points.torque.map(t => t * gear),
+    fillcolor: colour, line: {width: 0, color: colour}, hoverinfo: "skip"});
+  const traces = [
+    {type: "scatter", mode: "lines", fill: "toself", name: "unattainable", fillcolor: STYLE.unattainable,
+      line: {width: 0}, hoverinfo: "skip", x: [-spanSpeed, spanSpeed, spanSpeed, -spanSpeed, -spanSpeed],
+      y: [-spanTorque, -spanTorque, spanTorque, spanTorque, -spanTorque]},
+    polygon(shape.box, STYLE.box, "box (torque, speed)"),
+  ];
+  if (shape.line) traces.push(polygon(shape.line, STYLE.line, "with the voltage band"));
+  traces.push({type: "scatter", mode: "lines+markers", name: "path", x: series[`speed_${joint}`],
+    y: series[`torque_${joint}`], line: {color: "#777", width: 1},
+    marker: {color: series.t, colorscale: STYLE.time_scales[joint], size: 7,
+      colorbar: {title: {text: "time [s]"}, x: 1.02}},
+    hovertemplate: "speed %{x:.2f} rad/s<br>torque %{y:.2f} N·m<br>t %{marker.color:.3f} s<extra></extra>"});
+  Plotly.react(`torque-speed-${joint}`, traces, {
+    title: {text: `${joint}, gear ${gear}`}, showlegend: true, legend: {orientation: "h", y: -0.25},
+    xaxis: {title: {text: `${joint} joint speed [rad/s]`}, range: [-spanSpeed, spanSpeed], zeroline: true},
+    yaxis: {title: {text: `${joint} joint torque [N·m]`}, range: [-spanTorque, spanTorque], zeroline: true},
+    margin: {t: 40}}, PLOT_CONFIG);
+}
+
+function drawTimeSeries(series, gearRatios) {
+  const names = joints(DATA.dof);
+  const perJoint = (prefix, scale = 1) => names.map(joint => ({type: "scatter", mode: "lines", name: joint,
+    x: series.t, y: series[`${prefix}_${joint}`].map(v => v * scale), line: {color: STYLE.joints[joint]}}));
+  const layout = (title, unit) => ({title: {text: title}, margin: {t: 35, b: 40},
+    xaxis: {title: {text: "time in stance [s]"}}, yaxis: {title: {text: unit}},
+    legend: {orientation: "h", y: -0.3}});
+  Plotly.react("series-angles", perJoint("angle", 180 / Math.PI), layout("joint angles", "from horizontal [deg]"), PLOT_CONFIG);
+  Plotly.react("series-speeds", perJoint("speed"), layout("joint speeds", "rad/s"), PLOT_CONFIG);
+  Plotly.react("series-torques", perJoint("torque"), layout("joint torques", "N·m"), PLOT_CONFIG);
+  Plotly.react("series-force", [{type: "scatter", mode: "lines", name: "ground force", x: series.t,
+    y: series.ground_force, line: {color: "#333"}}], layout("ground force", "N"), PLOT_CONFIG);
+  const power = [];
+  names.forEach((joint, j) => {
+    const torque = series[`torque_${joint}`], speed = series[`speed_${joint}`];
+    const mechanical = torque.map((tau, k) => tau * speed[k]);
+    const loss = torque.map(tau => DATA.power.coefficient * (tau / gearRatios[j]) ** 2);
+    power.push({type: "scatter", mode: "lines", name: `${joint} mechanical`, x: series.t, y: mechanical,
+      line: {color: STYLE.joints[joint]}});
+    power.push({type: "scatter", mode: "lines", name: `${joint} electrical` + (DATA.power.estimate ? " (estimate)" : ""),
+      x: series.t, y: mechanical.map((p, k) => p + loss[k]), line: {color: STYLE.joints[joint], dash: "dash"}});
+  });
+  Plotly.react("series-power", power, layout("power", "W"), PLOT_CONFIG);
+}
+
+// ------------------------------------------------------------------ the animation
+
+function interpolate(times, values, t) {
+  if (t <= times[0]) return values[0];
+  for (let k = 1; k < times.length; k++) {
+    if (t <= times[k]) {
+      const share = (t - times[k - 1]) / ((times[k] - times[k - 1]) || 1);
+      return values[k - 1] + share * (values[k] - values[k - 1]);
+    }
+  }
+  return values[values.length - 1];
+}
+
+// Leg points per frame: stance from the stored solution, then the takeoff pose flying
+// as a projectile with the takeoff velocity (as the GIF of the PNG figures does).
+function jumpFrames(series, takeoffVelocity) {
+  const stanceEnd = series.t[series.t.length - 1];
+  const rise = Math.max(takeoffVelocity || 0, 0);
+  const flightEnd = 2 * rise / GRAVITY;
+  const frames = [];
+  for (let t = 0; t <= stanceEnd + flightEnd + 1e-9; t += 1 / FPS) {
+    const s = Math.min(t, stanceEnd);
+    const lift = t > stanceEnd ? rise * (t - stanceEnd) - 0.5 * GRAVITY * (t - stanceEnd) ** 2 : 0;
+    const at = name => interpolate(series.t, series[name], s);
+    frames.push({t: t, phase: t > stanceEnd ? "flight" : "stance",
+      x: [0, at("knee_x"), at("foot_x")], y: [at("hip_y") + lift, at("knee_y") + lift, lift]});
+  }
+  return frames;
+}
+
+function setupAnimation(series, takeoffVelocity) {
+  stopPlaying();
+  const frames = jumpFrames(series, takeoffVelocity);
+  const top = Math.max(...frames.map(f => Math.max(...f.y))) + 0.05;
+  const reach = Math.max(...frames.map(f => Math.max(...f.x.map(Math.abs)))) + 0.1;
+  animation = {frames: frames, frame: 0, playing: false, last: null};
+  const slider = document.getElementById("time-slider");
+  slider.max = String(frames.length - 1);
+  Plotly.react("animation", [
+    {type: "scatter", mode: "lines", x: [-reach, reach], y: [0, 0], line: {color: "#555"}, hoverinfo: "skip", name: "ground"},
+    {type: "scatter", mode: "lines+markers", x: frames[0].x, y: frames[0].y, name: "leg",
+      line: {color: STYLE.joints.hip, width: 5}, marker: {size: 9}},
+    {type: "scatter", mode: "markers", x: [frames[0].x[0]], y: [frames[0].y[0]], name: "body",
+      marker: {symbol: "square", size: 22, color: "#333"}},
+  ], {showlegend: false, margin: {t: 10}, height: 480,
+    xaxis: {range: [-reach, reach], title: {text: "x [m]"}},
+    yaxis: {range: [-0.05, top], title: {text: "height [m]"}, scaleanchor: "x"}}, PLOT_CONFIG);
+  showFrame(0);
+}
+
+function showFrame(index) {
+  const frame = animation.frames[index];
+  animation.frame = index;
+  Plotly.restyle("animation", {x: [frame.x, [frame.x[0]]], y: [frame.y, [frame.y[0]]]}, [1, 2]);
+  document.getElementById("time-slider").value = String(index);
+  document.getElementById("time-label").textContent = `t = ${frame.t.toFixed(3)} s (${frame.phase})`;
+}
+
+function step(now) {
+  if (!animation.playing) return;
+  const speed = Number(document.getElementById("speed").value);
+  if (animation.last !== null) animation.clock += (now - animation.last) / 1000 * speed;
+  animation.last = now;
+  const index = Math.floor(animation.clock * FPS);
+  if (index >= animation.frames.length) { showFrame(animation.frames.length - 1); stopPlaying(); return; }
+  if (index !== animation.frame) showFrame(index);
+  requestAnimationFrame(step);
+}
+
+function togglePlay() {
+  if (!animation) return;
+  if (animation.playing) { stopPlaying(); return; }
+  if (animation.frame >= animation.frames.length - 1) showFrame(0);
+  animation.playing = true;
+  animation.last = null;
+  animation.clock = animation.frame / FPS;
+  document.getElementById("play").textContent = "Pause";
+  requestAnimationFrame(step);
+}
+
+function stopPlaying() {
+  if (!animation) return;
+  animation.playing = false;
+  document.getElementById("play").textContent = "Play";
+}
+
+// ------------------------------------------------------------------ a study of several sweeps
+
+function drawStudy() {
+  document.getElementById("facts").appendChild(tableOf(DATA.facts, null, "facts"));
+  const list = element("table", {}, [element("tr", {}, ["study", "preset", "designs", "best design", "height [m]", "height is", "report"]
+    .map(h => element("th", {text: h})))]);
+  for (const s of DATA.studies) {
+    const link = element("a", {href: s.report, text: "open"});
+    list.appendChild(element("tr", {}, [s.name, s.preset, s.designs, s.best, fmt(s.height_m), s.height_kind]
+      .map(c => element("td", {text: String(c)})).concat([element("td", {}, [link])])));
+  }
+  section("Studies", [list]);
+  DATA.comparisons.forEach((pair, k) => {
+    section(`${pair.physical} vs ${pair.seed}`, [
+      element("div", {class: "answer"}, pair.sentences.map(s => element("p", {text: s}))),
+      plotDiv(`compare-${k}`)]);
+    const traces = pair.curves.map((curve, c) => ({type: "scatter", mode: "lines+markers", name: curve.name,
+      x: curve.ratio, y: curve.height, line: {color: c === 0 ? "#555" : STYLE.joints.hip, dash: c === 0 ? "dash" : "solid"}}));
+    Plotly.newPlot(`compare-${k}`, traces, {margin: {t: 30}, legend: {orientation: "h"},
+      xaxis: {title: {text: pair.dof === 1 ? "gear ratio" : "hip gear ratio (best knee ratio for each)"}},
+      yaxis: {title: {text: "jump height [m]"}}}, PLOT_CONFIG);
+  });
+}
+
+// ------------------------------------------------------------------ start
+
+async function start() {
+  if (DATA.kind === "study") {
+    drawStudy();
+  } else {
+    drawHeader(DATA.facts);
+    drawAnswer();
+    if (DATA.dof === 1 || new Set(T.knee_ratio).size <= 1) drawCurve(); else drawMap();
+    drawDetailSections();
+    drawParameters();
+    designSeries = await decodeSeries(DATA.series);
+    if (DATA.best !== null) selectDesign(DATA.best);
+  }
+  document.body.dataset.ready = "true";  // for tests and screenshots
+}
+
+start();

@@ -1,0 +1,125 @@
+"""Every design's time series in a compact file, ``DIR/series.npz``, for the report.
+
+Each solved design's stance is resampled to ``SAMPLES`` points spaced evenly in mesh
+index (so a mesh graded toward takeoff stays finest there) and each series is
+quantized to int16 with its own scale: about 1 kB per design, so that a 100 x 100 grid
+fits the report's size budget. The report needs only this file, ``results.csv`` and
+``summary.json``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+SAMPLES = 48
+FILE_NAME = "series.npz"
+_FULL_SCALE = 32767
+
+
+def series_rows(dof: int) -> tuple[str, ...]:
+    """Names of the stored series; leg points are hip, knee and foot in the leg's plane."""
+    joints = ("hip",) if dof == 1 else ("hip", "knee")
+    per_joint = tuple(f"{kind}_{joint}" for kind in ("angle", "speed", "torque")
+                      for joint in joints)
+    return ("t",) + per_joint + ("ground_force", "hip_y", "knee_x", "knee_y", "foot_x")
+
+
+@dataclass
+class DesignSeries:
+    """Quantized series of a sweep's designs, in the order of ``results.csv``."""
+
+    rows: tuple[str, ...]
+    hip_ratio: np.ndarray  # (designs,)
+    knee_ratio: np.ndarray  # (designs,), NaN for 1DoF
+    solved: np.ndarray  # (designs,) bool: unsolved designs have no series
+    scales: np.ndarray  # (designs, rows) float32: value = code * scale
+    codes: np.ndarray  # (designs, rows, samples) int16
+
+    def values(self, index: int) -> dict[str, np.ndarray]:
+        """One design's series, decoded."""
+        decoded = self.codes[index].astype(float) * self.scales[index][:, None]
+        return dict(zip(self.rows, decoded))
+
+
+def quantize(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of ``values`` (rows, samples) -> (scales, int16 codes), each row to full scale."""
+    peak = np.max(np.abs(values), axis=-1)
+    scales = np.where(peak > 0, peak / _FULL_SCALE, 1.0).astype(np.float32)
+    codes = np.round(values / scales[..., None]).clip(-_FULL_SCALE, _FULL_SCALE)
+    return scales, codes.astype(np.int16)
+
+
+def _resample(row: np.ndarray, samples: int) -> np.ndarray:
+    where = np.linspace(0, len(row) - 1, samples)
+    return np.interp(where, np.arange(len(row)), row)
+
+
+def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
+    """One solved design's series as an array (rows, samples), in ``series_rows`` order."""
+    from actuopt.model import PARAMETERS
+
+    dof = task.dof
+    knee = None if dof == 1 else result["knee_ratio"]
+    model_parameters = task.parameters(result["hip_ratio"], knee)[: len(PARAMETERS)]
+    t = _resample(np.asarray(result["t"], float), samples)
+    per_joint = [np.atleast_2d(result[key])[j] for key in ("angles", "joint_speed", "torque")
+                 for j in range(dof)]
+    angles = np.vstack([_resample(row, samples) for row in np.atleast_2d(result["angles"])])
+    # points(angles, foot height 0, p): columns hip, knee, foot; rows x, y.
+    points = np.array(task.model.points.map(samples)(angles, 0.0, model_parameters))
+    hip_y, knee_x, knee_y, foot_x = (points[1, 0::3], points[0, 1::3], points[1, 1::3],
+                                     points[0, 2::3])
+    force = np.interp(t, result["ground_force_t"], result["ground_force"])
+    rows = [t] + [_resample(row, samples) for row in per_joint]
+    return np.vstack(rows + [force, hip_y, knee_x, knee_y, foot_x])
+
+
+def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
+    """The compact series of every design of a :class:`~actuopt.sweep.SweepResult`."""
+    from actuopt.sweep import _key
+    from actuopt.task import JumpTask
+
+    task = JumpTask(sweep.config)
+    rows = series_rows(task.dof)
+    table = sweep.table
+    count = len(table)
+    scales = np.ones((count, len(rows)), np.float32)
+    codes = np.zeros((count, len(rows), samples), np.int16)
+    solved = np.zeros(count, bool)
+    for i, (hip, knee) in enumerate(zip(table["hip_ratio"], table["knee_ratio"])):
+        result = sweep.results.get(_key(hip, knee))
+        if result is None or not result["success"]:
+            continue
+        scales[i], codes[i] = quantize(design_rows(result, task, samples))
+        solved[i] = True
+    return DesignSeries(rows, table["hip_ratio"].to_numpy(float),
+                        table["knee_ratio"].to_numpy(float), solved, scales, codes)
+
+
+def write_series(series: DesignSeries, folder: Path):
+    np.savez_compressed(Path(folder) / FILE_NAME, rows=np.array(series.rows),
+                        hip_ratio=series.hip_ratio, knee_ratio=series.knee_ratio,
+                        solved=series.solved, scales=series.scales, codes=series.codes)
+
+
+def read_series(folder: Path) -> DesignSeries | None:
+    """The folder's series, or None for a folder written before series were stored."""
+    path = Path(folder) / FILE_NAME
+    if not path.exists():
+        return None
+    with np.load(path) as data:
+        return DesignSeries(tuple(str(r) for r in data["rows"]), data["hip_ratio"],
+                            data["knee_ratio"], data["solved"], data["scales"], data["codes"])
+
+
+def series_index(series: DesignSeries, hips, knees) -> list[int | None]:
+    """For each table row (hip, knee), its index in ``series`` (None if it has none)."""
+    def key(hip, knee):
+        return (round(float(hip), 9), None if math.isnan(knee) else round(float(knee), 9))
+
+    where = {key(h, k): i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))}
+    return [where.get(key(h, k)) for h, k in zip(hips, knees)]
