@@ -56,9 +56,10 @@ def read_sweep_folder(folder: Path) -> SweepFolder:
         raise ActuoptError(f"not a sweep folder: {folder} (no results.csv)")
     if not (folder / "summary.json").is_file():
         raise ActuoptError(f"not a sweep folder: {folder} (no summary.json)")
-    table = pd.read_csv(folder / "results.csv", keep_default_na=False, na_values=[""])
-    for column in ("status", "flags", "artefact"):
-        table[column] = table[column].fillna("").astype(str)
+    text_columns = ("status", "flags", "artefact")
+    table = pd.read_csv(folder / "results.csv", dtype={c: str for c in text_columns})
+    for column in text_columns:
+        table[column] = table[column].fillna("")
     table["success"] = ~table["status"].str.startswith("failed")
     summary = json.loads((folder / "summary.json").read_text())
     return SweepFolder(folder, table, summary, build_config(summary["config"]),

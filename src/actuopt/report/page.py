@@ -34,13 +34,15 @@ def page_style() -> dict:
 def encode_series(series: DesignSeries | None) -> dict | None:
     """Series as base64 of gzip(float32 scales, int16 sample-to-sample differences).
 
-    Differences of smooth series are small numbers, which gzip packs several times
-    tighter than the codes themselves; int16 wrap-around makes the sums exact.
+    Differences of smooth series are small numbers; with all their low bytes first and
+    then all their high bytes (mostly 0 or 255), gzip packs them about twice as tight
+    as the codes themselves. int16 wrap-around makes the sums exact.
     """
     if series is None:
         return None
     deltas = np.diff(series.codes, axis=-1, prepend=np.int16(0)).astype("<i2")
-    payload = series.scales.astype("<f4").tobytes() + deltas.tobytes()
+    byte_planes = deltas.reshape(-1).view(np.uint8).reshape(-1, 2).T
+    payload = series.scales.astype("<f4").tobytes() + byte_planes.tobytes()
     packed = gzip.compress(payload, compresslevel=9, mtime=0)
     return {"base64": base64.b64encode(packed).decode("ascii"), "rows": list(series.rows),
             "designs": int(series.codes.shape[0]), "samples": int(series.codes.shape[2])}

@@ -56,7 +56,10 @@ async function decodeSeries(info) {
   const buffer = await new Response(stream).arrayBuffer();
   const rows = info.rows.length, samples = info.samples;
   const scales = new Float32Array(buffer, 0, info.designs * rows);
-  const deltas = new Int16Array(buffer, 4 * info.designs * rows, info.designs * rows * samples);
+  const count = info.designs * rows * samples;
+  const planes = new Uint8Array(buffer, 4 * info.designs * rows, 2 * count);  // low bytes, then high
+  const deltas = new Int16Array(count);
+  for (let k = 0; k < count; k++) deltas[k] = planes[k] | (planes[count + k] << 8);
   return function design(index) {
     const out = {};
     info.rows.forEach((name, r) => {

@@ -2,7 +2,8 @@
 
 Each solved design's stance is resampled to ``SAMPLES`` points spaced evenly in mesh
 index (so a mesh graded toward takeoff stays finest there) and each series is
-quantized to int16 with its own scale: about 1 kB per design, so that a 100 x 100 grid
+quantized to 12 bits (stored as int16) with its own scale: 0.05% of the series' peak,
+finer than a plot shows, and small numbers that pack tightly, so that a 100 x 100 grid
 fits the report's size budget. The report needs only this file, ``results.csv`` and
 ``summary.json``.
 """
@@ -17,7 +18,7 @@ import numpy as np
 
 SAMPLES = 48
 FILE_NAME = "series.npz"
-_FULL_SCALE = 32767
+_FULL_SCALE = 2047  # 12 bits
 
 
 def series_rows(dof: int) -> tuple[str, ...]:
@@ -53,9 +54,20 @@ def quantize(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return scales, codes.astype(np.int16)
 
 
+def sample_positions(nodes: int, samples: int) -> np.ndarray:
+    """Mesh-index positions of the samples: even, and on every node when there are fewer.
+
+    On a short mesh each node moves the sample nearest to it onto itself, so that no
+    node value (a torque peak, the takeoff) is lost between samples.
+    """
+    where = np.linspace(0, nodes - 1, samples)
+    if nodes <= samples:
+        where[np.abs(where[:, None] - np.arange(nodes)).argmin(axis=0)] = np.arange(nodes)
+    return where
+
+
 def _resample(row: np.ndarray, samples: int) -> np.ndarray:
-    where = np.linspace(0, len(row) - 1, samples)
-    return np.interp(where, np.arange(len(row)), row)
+    return np.interp(sample_positions(len(row), samples), np.arange(len(row)), row)
 
 
 def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:

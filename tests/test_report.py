@@ -1,0 +1,296 @@
+"""The HTML report: its contents, its size, and its behaviour in a real browser."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from actuopt.config import load_config
+from actuopt.report import write_report
+from actuopt.report.content import answer_sentences, copper_loss, read_sweep_folder
+from actuopt.report.series import SAMPLES, DesignSeries, quantize, read_series, write_series
+from actuopt.report.study import comparison_sentences, study_page_data
+from actuopt.study import write_sweep
+from actuopt.sweep import run_sweep
+
+REPORT_BUDGET_BYTES = 20_000_000
+
+
+@pytest.fixture(scope="module")
+def sweep_1d(tmp_path_factory):
+    """seed-1dof on a short fixed stance: three designs in about a second."""
+    config = load_config("seed-1dof", overrides=["task.intervals=30", "task.stance_time=0.5",
+                                                 "task.max_stance_time=0.5"])
+    result = run_sweep(config, [8.0, 10.0, 12.0], workers=1)
+    folder = tmp_path_factory.mktemp("seed-1dof")
+    write_sweep(result, folder, figures=False)
+    return folder, result
+
+
+@pytest.fixture(scope="module")
+def sweep_2d(tmp_path_factory):
+    """A 3 x 3 grid of the physical 2DoF leg on a coarse mesh, one start: about 15 s."""
+    config = load_config("mini-cheetah-2dof", overrides=[
+        "task.intervals=12", 'solver.refine="none"', 'solver.starts=["extension"]'])
+    result = run_sweep(config, [6.0, 9.0, 12.0], [6.0, 9.0, 12.0], workers=1)
+    folder = tmp_path_factory.mktemp("mini-cheetah-2dof")
+    write_sweep(result, folder, figures=False)
+    return folder, result
+
+
+# ------------------------------------------------------------------ without a browser
+
+def test_report_is_one_self_contained_file(sweep_1d):
+    folder, _ = sweep_1d
+    text = (folder / "report.html").read_text()
+    assert not re.search(r"<(script|link|img|iframe)[^>]*\b(src|href)\s*=", text, re.I)
+    assert "Plotly.newPlot" in text and len(text) > 1_000_000  # plotly.js is inlined
+
+
+def test_series_file_holds_every_design_within_quantization(sweep_2d):
+    folder, result = sweep_2d
+    series = read_series(folder)
+    assert series.codes.shape == (9, len(series.rows), SAMPLES)
+    assert series.solved.sum() == result.table["success"].sum()
+    best = result.best
+    index = next(i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))
+                 if (h, k) == (best["hip_ratio"], best["knee_ratio"]))
+    values = series.values(index)
+    assert values["t"][-1] == pytest.approx(best["stance_time_s"], rel=1e-4)
+    torque = np.asarray(best["torque"])
+    assert np.abs(values["torque_hip"]).max() == pytest.approx(np.abs(torque[0]).max(), rel=1e-3)
+    # The foot stays on the ground under the hip's rail geometry: hip above the foot.
+    assert (values["hip_y"] > 0).all()
+
+
+def test_answer_names_the_best_design_and_how_far_the_next_are(sweep_1d):
+    folder, _ = sweep_1d
+    sweep = read_sweep_folder(folder)
+    table = sweep.table.sort_values("height_m", ascending=False)
+    best, second = table.iloc[0], table.iloc[1]
+    text = " ".join(answer_sentences(sweep))
+    assert f"Best design: {best['hip_ratio']:g}, {best['height_m']:.3f} m" in text
+    loss = 100 * (second["height_m"] / best["height_m"] - 1)
+    assert f"{second['hip_ratio']:g} {second['height_m']:.3f} m ({loss:+.1f}%)" in text
+    assert "no design passed the 1% re-simulation check" in text  # the seed's Euler step
+
+
+def test_copper_loss_from_electrical_data_or_from_the_line():
+    electrical = load_config("mini-cheetah-1dof", overrides=['motor.catalog="mini-cheetah-electrical"'])
+    loss = copper_loss(electrical)
+    assert loss["coefficient"] == pytest.approx(0.173 / 0.075**2) and not loss["estimate"]
+    line_only = copper_loss(load_config("mini-cheetah-1dof"))
+    motor = load_config("mini-cheetah-1dof").motor.motor()
+    assert line_only["coefficient"] == pytest.approx(1 / abs(motor.line_slope))
+    assert line_only["estimate"] and "estimate" in line_only["how"]
+
+
+def _synthetic_grid(folder: Path, template: Path, side: int = 100):
+    """A side x side sweep folder built from one real design, without solving it."""
+    real = read_sweep_folder(template)
+    series = real.series
+    shape = series.values(int(np.flatnonzero(series.solved)[0]))
+    hips, knees = np.meshgrid(np.linspace(1, 30, side), np.linspace(1, 30, side), indexing="ij")
+    count = side * side
+    rng = np.random.default_rng(0)
+    row = real.table.iloc[0]
+    table = pd.DataFrame([row] * count).reset_index(drop=True)
+    table["hip_ratio"], table["knee_ratio"] = hips.ravel(), knees.ravel()
+    table["height_m"] = 0.5 + 0.1 * np.sin(hips.ravel() / 5) * np.cos(knees.ravel() / 7)
+    table["checked_height_m"] = table["height_m"]
+    table.drop(columns=["success"]).to_csv(folder / "results.csv", index=False)
+    shutil.copy(template / "summary.json", folder / "summary.json")
+    # Each design: the real series, stretched in time and amplitude by its own amounts.
+    rows = np.array([shape[name] for name in series.rows])
+    where = np.linspace(0, 1, SAMPLES)
+    scales, codes = [], []
+    for warp, gain in zip(rng.uniform(0.7, 1.4, count), rng.uniform(0.6, 1.5, count)):
+        stretched = np.array([np.interp(where**warp, where, r) for r in rows]) * gain
+        s, c = quantize(stretched)
+        scales.append(s)
+        codes.append(c)
+    write_series(DesignSeries(series.rows, hips.ravel(), knees.ravel(), np.ones(count, bool),
+                              np.array(scales), np.array(codes)), folder)
+
+
+def test_report_of_a_100x100_grid_stays_under_20_mb(sweep_2d, tmp_path):
+    folder, _ = sweep_2d
+    _synthetic_grid(tmp_path, folder)
+    path = write_report(tmp_path)
+    size = path.stat().st_size
+    data = json.loads(re.search(r'id="report-data">(.*?)</script>', path.read_text(), re.S).group(1))
+    assert data["series"]["designs"] == 10_000 and len(data["table"]["hip_ratio"]) == 10_000
+    assert size < REPORT_BUDGET_BYTES, f"{size / 1e6:.1f} MB"
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "actuopt.cli", *args], capture_output=True,
+                          text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+
+
+def test_report_of_a_folder_without_results_is_one_line_exit_2(tmp_path):
+    proc = _run("report", str(tmp_path))
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [
+        f"actuopt: error: not a sweep folder: {tmp_path} (no results.csv)"]
+    assert not (tmp_path / "report.html").exists()
+
+
+@pytest.fixture(scope="module")
+def run_folder(sweep_1d, tmp_path_factory):
+    """A folder like `actuopt run`'s: seed-1dof, and a 'physical' copy whose best moved."""
+    folder = tmp_path_factory.mktemp("run")
+    seed, _ = sweep_1d
+    without_report = shutil.ignore_patterns("report.html")
+    shutil.copytree(seed, folder / "seed-1dof", ignore=without_report)
+    physical = folder / "mini-cheetah-1dof"
+    shutil.copytree(seed, physical, ignore=without_report)
+    table = pd.read_csv(physical / "results.csv")
+    table["height_m"] = [0.50, 0.58, 0.55]  # ratios 8, 10, 12
+    table["checked_height_m"] = table["height_m"]
+    table.to_csv(physical / "results.csv", index=False)
+    (folder / "summary.txt").write_text("actuopt default study\n")
+    return folder
+
+
+def test_run_folder_compares_seed_and_physical_in_words(run_folder):
+    studies = {"seed-1dof": read_sweep_folder(run_folder / "seed-1dof"),
+               "mini-cheetah-1dof": read_sweep_folder(run_folder / "mini-cheetah-1dof")}
+    seed_best = studies["seed-1dof"].table["height_m"].max()
+    text = " ".join(comparison_sentences("seed-1dof", studies["seed-1dof"], "mini-cheetah-1dof",
+                                         studies["mini-cheetah-1dof"]))
+    assert "The best design moves from 12 (seed-1dof) to 10 (mini-cheetah-1dof)." in text
+    assert f"0.580 m (checked) against {seed_best:.3f} m (optimizer's, unchecked)" in text
+    assert f"{100 * (1 - 0.58 / seed_best):.1f}% lower" in text
+    assert "At seed-1dof's best design 12, mini-cheetah-1dof jumps 0.550 m, 5.2% below" in text
+    data = study_page_data(run_folder, [("seed-1dof", "mini-cheetah-1dof")])
+    assert [s["name"] for s in data["studies"]] == ["mini-cheetah-1dof", "seed-1dof"]
+
+
+def test_report_command_on_a_run_folder_writes_every_page(run_folder):
+    proc = _run("report", str(run_folder))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == f"wrote {run_folder / 'report.html'}"
+    for page in ("report.html", "seed-1dof/report.html", "mini-cheetah-1dof/report.html"):
+        assert (run_folder / page).stat().st_size > 1_000_000
+
+
+# ------------------------------------------------------------------ in a browser
+
+def _chromium() -> str | None:
+    """Debian's chromium; installed with apt-get when root and not there yet."""
+    found = shutil.which("chromium")
+    if found or os.geteuid() != 0 or not shutil.which("apt-get"):
+        return found
+    install = "apt-get update -qq && apt-get install -y -qq --no-install-recommends chromium"
+    subprocess.run(["sh", "-c", install], capture_output=True, timeout=900)
+    return shutil.which("chromium")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    sync_api = pytest.importorskip("playwright.sync_api", reason="no playwright: pip install '.[test]'")
+    executable = _chromium()
+    if executable is None:
+        pytest.skip("no Chromium: install Debian's chromium (apt-get install chromium)")
+    with sync_api.sync_playwright() as playwright:
+        chromium = playwright.chromium.launch(executable_path=executable)
+        yield chromium
+        chromium.close()
+
+
+class Page:
+    """A report opened in the browser, with every console error and page error kept."""
+
+    def __init__(self, browser, path: Path):
+        self.page = browser.new_page(viewport={"width": 1300, "height": 900})
+        self.errors = []
+        self.page.on("console", lambda m: m.type == "error" and self.errors.append(m.text))
+        self.page.on("pageerror", lambda e: self.errors.append(str(e)))
+        self.page.goto(path.resolve().as_uri())
+        self.page.wait_for_selector("body[data-ready=true]", timeout=30_000)
+
+    def plots(self) -> dict[str, int]:
+        """Every plot div: how many data points its traces hold."""
+        return self.page.evaluate("""() => Object.fromEntries([...document.querySelectorAll('.plot')]
+            .map(d => [d.id, (d.data || []).reduce((n, t) => n + (t.x ? t.x.length : 0)
+                + (t.z ? t.z.length : 0), 0)]))""")
+
+    def click_design(self, plot_id: str, x: float, y: float):
+        """A real mouse click at the data point (x, y) of a 2D plotly plot."""
+        self.page.locator(f"#{plot_id}").scroll_into_view_if_needed()
+        where = self.page.evaluate("""([id, x, y]) => {
+            const div = document.getElementById(id), layout = div._fullLayout;
+            const box = div.querySelector('.nsewdrag').getBoundingClientRect();
+            return [box.left + layout.xaxis.l2p(x), box.top + layout.yaxis.l2p(y)];
+        }""", [plot_id, x, y])
+        self.page.mouse.click(*where)
+
+    def torque_speed_title(self) -> str:
+        return self.page.evaluate(
+            "() => document.getElementById('torque-speed-hip').layout.title.text")
+
+    def path_speeds(self) -> list:
+        return self.page.evaluate("() => document.getElementById('torque-speed-hip').data.at(-1).x")
+
+
+def _check_plots_and_animation(page: Page, expected_plots: set[str]):
+    plots = page.plots()
+    assert expected_plots <= set(plots), plots
+    assert all(points > 0 for points in plots.values()), plots
+    slider = page.page.locator("#time-slider")
+    assert slider.input_value() == "0"
+    page.page.click("#play")
+    page.page.wait_for_function("() => Number(document.getElementById('time-slider').value) > 3",
+                                timeout=10_000)
+    assert "t = 0.000 s" not in page.page.inner_text("#time-label")
+
+
+def test_2d_report_in_chromium(browser, sweep_2d):
+    folder, result = sweep_2d
+    page = Page(browser, folder / "report.html")
+    best = result.best_checked
+    assert page.torque_speed_title() == f"hip, gear {best['hip_ratio']:g}"
+    before = (page.page.inner_text("#detail-title"), page.path_speeds())
+    other = (6.0, 12.0) if (best["hip_ratio"], best["knee_ratio"]) != (6.0, 12.0) else (12.0, 6.0)
+    page.click_design("overview-contour", *other)
+    page.page.wait_for_function(
+        "t => document.getElementById('detail-title').textContent !== t", arg=before[0])
+    assert page.page.inner_text("#detail-title").startswith(f"Design hip {other[0]:g}, knee {other[1]:g}")
+    assert page.torque_speed_title() == f"hip, gear {other[0]:g}"
+    assert page.path_speeds() != before[1]
+    _check_plots_and_animation(page, {
+        "overview-contour", "overview-surface", "torque-speed-hip", "torque-speed-knee",
+        "series-angles", "series-speeds", "series-torques", "series-force", "series-power",
+        "animation"})
+    assert page.errors == []
+
+
+def test_1d_report_in_chromium(browser, sweep_1d):
+    folder, result = sweep_1d
+    page = Page(browser, folder / "report.html")
+    assert page.torque_speed_title() == f"hip, gear {result.best['hip_ratio']:g}"
+    eight = result.table.set_index("hip_ratio").loc[8.0, "height_m"]
+    page.click_design("overview-curve", 8.0, eight)
+    page.page.wait_for_function(
+        "() => document.getElementById('torque-speed-hip').layout.title.text === 'hip, gear 8'")
+    assert page.page.inner_text("#detail-title").startswith("Design gear ratio 8:")
+    _check_plots_and_animation(page, {"overview-curve", "torque-speed-hip", "series-power",
+                                      "animation"})
+    assert page.errors == []
+
+
+def test_run_report_in_chromium(browser, run_folder):
+    write_report(run_folder)
+    page = Page(browser, run_folder / "report.html")
+    assert page.plots() and all(n > 0 for n in page.plots().values())
+    assert "moves from 12 (seed-1dof) to 10" in page.page.inner_text("main")
+    assert page.page.locator("a[href='seed-1dof/report.html']").count() == 1
+    assert page.errors == []
