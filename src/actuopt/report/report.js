@@ -199,17 +199,24 @@ function drawMap() {
     {color: "rgba(0,0,0,0)", size: 20, line: {color: "black", width: 2.5}}), hoverinfo: "skip"});
   Plotly.newPlot("overview-contour", traces, {
     xaxis: {title: {text: "hip gear ratio"}}, yaxis: {title: {text: "knee gear ratio"}},
-    margin: {t: 30}, height: 560, hovermode: "closest", legend: {orientation: "h", y: -0.22}}, PLOT_CONFIG);
+    margin: {t: 30}, height: 560, hovermode: "closest",
+    legend: {orientation: "h", y: -0.22, bgcolor: "#c8c8c8"}}, PLOT_CONFIG);
   onDesignClick("overview-contour");
 
   const solved = pick(i => T.success[i]);
-  Plotly.newPlot("overview-surface", [
+  const points3d = (name, chosen, marker, mode = "markers") => ({type: "scatter3d", mode: mode, name: name,
+    x: chosen.map(hip), y: chosen.map(knee), z: chosen.map(heightOf), customdata: chosen,
+    text: chosen.map(hoverText), hovertemplate: "%{text}<extra></extra>", marker: marker});
+  const equal = solved.filter(i => T.hip_ratio[i] === T.knee_ratio[i]).sort((a, b) => T.hip_ratio[a] - T.hip_ratio[b]);
+  const surface = [
     {type: "surface", x: hips, y: knees, z: z, colorscale: "Viridis", showscale: false,
       hovertemplate: "hip %{x}, knee %{y}: %{z:.3f} m<extra></extra>"},
-    {type: "scatter3d", mode: "markers", name: "designs", x: solved.map(hip), y: solved.map(knee),
-      z: solved.map(heightOf), customdata: solved, text: solved.map(hoverText),
-      hovertemplate: "%{text}<extra></extra>", marker: {size: 2.5, color: "black"}},
-  ], {margin: {t: 10, l: 0, r: 0, b: 0}, height: 560, showlegend: false,
+    points3d("designs", solved, {size: 2.5, color: "black"}),
+    {...points3d("equal ratios", equal, {size: 2, color: "black"}, "lines"), line: {color: "black", width: 5, dash: "dot"}},
+    points3d("flagged", pick(i => T.warning[i] && T.success[i]), {size: 6, color: "white", symbol: "circle-open"}),
+  ];
+  if (DATA.best !== null) surface.push(points3d("best", [DATA.best], {size: 7, color: "orange", symbol: "diamond"}));
+  Plotly.newPlot("overview-surface", surface, {margin: {t: 10, l: 0, r: 0, b: 0}, height: 560, showlegend: false,
     scene: {xaxis: {title: {text: "hip ratio"}}, yaxis: {title: {text: "knee ratio"}},
       zaxis: {title: {text: "height [m]"}}}}, PLOT_CONFIG);
   onDesignClick("overview-surface");
@@ -275,7 +282,8 @@ function selectDesign(i) {
   const ratio = DATA.dof === 1 ? `gear ratio ${T.hip_ratio[i]}` : `hip ${T.hip_ratio[i]}, knee ${T.knee_ratio[i]}`;
   const index = DATA.series_index[i];
   if (!T.success[i] || index === null || !designSeries) {
-    title.textContent = `Design ${ratio}: ${T.success[i] ? "no time series stored" : T.status[i]}`;
+    const why = T.success[i] ? "no time series stored" : T.status[i];
+    title.textContent = `Design ${ratio}: ${why}` + (designSeries ? " (the plots below still show the design before)" : "");
     return;
   }
   title.textContent = `Design ${ratio}: ${fmt(T.height_m[i])} m (checked ${fmt(T.checked_height_m[i])} m), ` +
@@ -324,7 +332,7 @@ function drawTimeSeries(series, gearRatios) {
     x: series.t, y: series[`${prefix}_${joint}`].map(v => v * scale), line: {color: STYLE.joints[joint]}}));
   const layout = (title, unit) => ({title: {text: title}, margin: {t: 35, b: 40},
     xaxis: {title: {text: "time in stance [s]"}}, yaxis: {title: {text: unit}},
-    legend: {orientation: "h", y: -0.3}});
+    legend: {orientation: "h", y: -0.45}});
   Plotly.react("series-angles", perJoint("angle", 180 / Math.PI), layout("joint angles", "from horizontal [deg]"), PLOT_CONFIG);
   Plotly.react("series-speeds", perJoint("speed"), layout("joint speeds", "rad/s"), PLOT_CONFIG);
   Plotly.react("series-torques", perJoint("torque"), layout("joint torques", "N·m"), PLOT_CONFIG);
@@ -440,7 +448,9 @@ function drawStudy() {
     list.appendChild(element("tr", {}, [s.name, s.preset, s.designs, s.best, fmt(s.height_m), s.height_kind]
       .map(c => element("td", {text: String(c)})).concat([element("td", {}, [link])])));
   }
-  section("Studies", [list]);
+  const summary = DATA.summary_text ? [element("details", {}, [element("summary", {text: "summary.txt"}),
+    element("pre", {text: DATA.summary_text})])] : [];
+  section("Studies", [list, ...summary]);
   DATA.comparisons.forEach((pair, k) => {
     section(`${pair.physical} vs ${pair.seed}`, [
       element("div", {class: "answer"}, pair.sentences.map(s => element("p", {text: s}))),

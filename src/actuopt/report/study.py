@@ -108,7 +108,7 @@ def study_page_data(folder: Path, comparisons) -> dict:
                       "curves": [height_curve(seed, studies[seed]),
                                  height_curve(physical, studies[physical])]})
     summary = Path(folder) / "summary.txt"
-    facts = [["folder", str(Path(folder).resolve().name)], ["studies", str(len(studies))]]
-    if summary.is_file():
-        facts.append(["summary.txt", summary.read_text().strip()])
-    return {"kind": "study", "facts": facts, "studies": rows, "comparisons": pairs}
+    versions = sorted({str(s.summary.get("version", "?")) for s in studies.values()})
+    facts = [["studies", str(len(studies))], ["actuopt version", ", ".join(versions)]]
+    return {"kind": "study", "facts": facts, "studies": rows, "comparisons": pairs,
+            "summary_text": summary.read_text().strip() if summary.is_file() else ""}
