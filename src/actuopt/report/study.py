@@ -56,14 +56,15 @@ def comparison_sentences(seed_name: str, seed: SweepFolder, name: str, other: Sw
         missing = seed_name if a is None else name
         return [f"{missing} has no solved design: nothing to compare."]
     change = 100 * (b["height_m"] / a["height_m"] - 1)
-    direction = "higher" if change > 0 else "lower"
+    difference = (f"{abs(change):.1f}% {'higher' if change > 0 else 'lower'}"
+                  if round(change, 1) else "the same to 0.1%")
     if a["ratio"] == b["ratio"]:
         first = f"The best design is the same, {a['ratio']}, in both."
     else:
         first = f"The best design moves from {a['ratio']} ({seed_name}) to {b['ratio']} ({name})."
     lines = [first,
              f"Its height is {b['height_m']:.3f} m ({height_kind(other)}) against "
-             f"{a['height_m']:.3f} m ({height_kind(seed)}): {abs(change):.1f}% {direction}.",
+             f"{a['height_m']:.3f} m ({height_kind(seed)}): {difference}.",
              f"{_checks(seed_name, seed)}; {_checks(name, other)}."]
     if a["ratio"] != b["ratio"]:
         there = _height_at(other, a["row"])
