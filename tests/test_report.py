@@ -78,7 +78,7 @@ def test_answer_names_the_best_design_and_how_far_the_next_are(sweep_1d):
     text = " ".join(answer_sentences(sweep))
     assert f"Best design: {best['hip_ratio']:g}, {best['height_m']:.3f} m" in text
     loss = 100 * (second["height_m"] / best["height_m"] - 1)
-    assert f"{second['hip_ratio']:g} {second['height_m']:.3f} m ({loss:+.1f}%)" in text
+    assert f"{second['hip_ratio']:g} {second['height_m']:.3f} m ({loss:+.2f}%)" in text
     assert "no design passed the 1% re-simulation check" in text  # the seed's Euler step
 
 

@@ -129,8 +129,8 @@ def _duration(seconds) -> str:
 
 def ratio_text(row, dof: int) -> str:
     if dof == 1:
-        return f"{row['hip_ratio']:g}"
-    return f"hip {row['hip_ratio']:g} / knee {row['knee_ratio']:g}"
+        return f"{row['hip_ratio']:.6g}"
+    return f"hip {row['hip_ratio']:.6g} / knee {row['knee_ratio']:.6g}"
 
 
 def ranked(sweep: SweepFolder) -> pd.DataFrame:
@@ -165,7 +165,7 @@ def answer_sentences(sweep: SweepFolder) -> list[str]:
                      f"here is certified (re-simulated: {best['resim_height_m']:.3f} m).")
     if len(order) > 1:
         others = [f"{ratio_text(row, dof)} {row[column]:.3f} m "
-                  f"({100 * (row[column] / height - 1):+.1f}%)"
+                  f"({100 * (row[column] / height - 1):+.2f}%)"
                   for _, row in order.iloc[1:NEXT_BEST_COUNT].iterrows()]
         lines.append("Next best: " + "; ".join(others) + ".")
         near = order[order[column] >= (1 - NEAR_BEST) * height]

@@ -42,6 +42,8 @@ function fmt(value, digits = 3) {
   return value === null || value === undefined ? "–" : Number(value).toFixed(digits);
 }
 
+function ratioText(value) { return String(Number(Number(value).toPrecision(6))); }
+
 function joints(dof) { return dof === 1 ? ["hip"] : ["hip", "knee"]; }
 
 // ------------------------------------------------------------------ series
@@ -104,9 +106,10 @@ function drawAnswer() {
       ["design", "height [m]", "vs best"]));
   }
   if (DATA.ridge.length) {
-    children.push(element("h3", {text: "Ridge: the best knee ratio for each hip ratio"}));
-    children.push(tableOf(DATA.ridge.map(r => [r.hip_ratio, r.knee_ratio, fmt(r.height_m)]),
-      ["hip ratio", "best knee ratio", "height [m]"]));
+    const ridge = tableOf(DATA.ridge.map(r => [ratioText(r.hip_ratio), ratioText(r.knee_ratio), fmt(r.height_m)]),
+      ["hip ratio", "best knee ratio", "height [m]"]);
+    children.push(element("details", DATA.ridge.length <= 12 ? {open: ""} : {}, [
+      element("summary", {text: `Ridge: the best knee ratio for each hip ratio (${DATA.ridge.length})`}), ridge]));
   }
   section("The answer", children);
 }

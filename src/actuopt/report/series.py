@@ -92,7 +92,6 @@ def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
 
 def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
     """The compact series of every design of a :class:`~actuopt.sweep.SweepResult`."""
-    from actuopt.sweep import _key
     from actuopt.task import JumpTask
 
     task = JumpTask(sweep.config)
@@ -102,8 +101,9 @@ def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
     scales = np.ones((count, len(rows)), np.float32)
     codes = np.zeros((count, len(rows), samples), np.int16)
     solved = np.zeros(count, bool)
+    by_ratios = {_ratios(r["hip_ratio"], r["knee_ratio"]): r for r in sweep.results.values()}
     for i, (hip, knee) in enumerate(zip(table["hip_ratio"], table["knee_ratio"])):
-        result = sweep.results.get(_key(hip, knee))
+        result = by_ratios.get(_ratios(hip, knee))
         if result is None or not result["success"]:
             continue
         scales[i], codes[i] = quantize(design_rows(result, task, samples))
@@ -128,10 +128,12 @@ def read_series(folder: Path) -> DesignSeries | None:
                             data["knee_ratio"], data["solved"], data["scales"], data["codes"])
 
 
+def _ratios(hip, knee) -> tuple:
+    """A design's gear ratios as a dictionary key (1DoF designs have a NaN knee)."""
+    return (round(float(hip), 9), None if math.isnan(knee) else round(float(knee), 9))
+
+
 def series_index(series: DesignSeries, hips, knees) -> list[int | None]:
     """For each table row (hip, knee), its index in ``series`` (None if it has none)."""
-    def key(hip, knee):
-        return (round(float(hip), 9), None if math.isnan(knee) else round(float(knee), 9))
-
-    where = {key(h, k): i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))}
-    return [where.get(key(h, k)) for h, k in zip(hips, knees)]
+    where = {_ratios(h, k): i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))}
+    return [where.get(_ratios(h, k)) for h, k in zip(hips, knees)]
