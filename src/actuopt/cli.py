@@ -111,7 +111,7 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, quiet):
         knee_text = f", knee {best['knee_ratio']:g}" if config.leg.dof == 2 else ""
         click.echo(f"best: hip {best['hip_ratio']:g}{knee_text}")
         _report_design(best)
-    click.echo(f"wrote {out}/results.csv, {out}/summary.json, {out}/report.html")
+    click.echo(f"wrote {out}/results.csv, {out}/summary.json")
 
 
 @cli.command()

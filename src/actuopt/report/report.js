@@ -404,12 +404,23 @@ function setupAnimation(series, takeoffVelocity) {
   showFrame(0);
 }
 
+const SERIES_PLOTS = ["series-angles", "series-speeds", "series-torques", "series-force", "series-power"];
+const CURSOR_INTERVAL_MS = 100;  // moving the time cursor redraws five plots: not every frame
+let cursorDrawn = 0;
+
 function showFrame(index) {
   const frame = animation.frames[index];
   animation.frame = index;
   Plotly.restyle("animation", {x: [frame.x, [frame.x[0]]], y: [frame.y, [frame.y[0]]]}, [1, 2]);
   document.getElementById("time-slider").value = String(index);
   document.getElementById("time-label").textContent = `t = ${frame.t.toFixed(3)} s (${frame.phase})`;
+  const now = performance.now();
+  if (now - cursorDrawn > CURSOR_INTERVAL_MS || !animation.playing) {
+    cursorDrawn = now;
+    const cursor = {type: "line", xref: "x", yref: "paper", x0: frame.t, x1: frame.t, y0: 0, y1: 1,
+      line: {color: "#999", width: 1}, visible: frame.phase === "stance"};
+    for (const id of SERIES_PLOTS) Plotly.relayout(id, {shapes: [cursor]});
+  }
 }
 
 function step(now) {
