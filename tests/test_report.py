@@ -251,6 +251,10 @@ def _check_plots_and_animation(page: Page, expected_plots: set[str]):
     page.page.wait_for_function("() => Number(document.getElementById('time-slider').value) > 3",
                                 timeout=10_000)
     assert "t = 0.000 s" not in page.page.inner_text("#time-label")
+    page.page.click("#play")  # pause: the time series' cursor shows the frame's time
+    cursor = page.page.evaluate("() => document.getElementById('series-angles').layout.shapes[0].x0")
+    label = page.page.inner_text("#time-label")
+    assert label.startswith(f"t = {cursor:.3f} s"), (label, cursor)
 
 
 def test_2d_report_in_chromium(browser, sweep_2d):

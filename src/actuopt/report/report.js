@@ -414,13 +414,14 @@ function showFrame(index) {
   Plotly.restyle("animation", {x: [frame.x, [frame.x[0]]], y: [frame.y, [frame.y[0]]]}, [1, 2]);
   document.getElementById("time-slider").value = String(index);
   document.getElementById("time-label").textContent = `t = ${frame.t.toFixed(3)} s (${frame.phase})`;
-  const now = performance.now();
-  if (now - cursorDrawn > CURSOR_INTERVAL_MS || !animation.playing) {
-    cursorDrawn = now;
-    const cursor = {type: "line", xref: "x", yref: "paper", x0: frame.t, x1: frame.t, y0: 0, y1: 1,
-      line: {color: "#999", width: 1}, visible: frame.phase === "stance"};
-    for (const id of SERIES_PLOTS) Plotly.relayout(id, {shapes: [cursor]});
-  }
+  if (!animation.playing || performance.now() - cursorDrawn > CURSOR_INTERVAL_MS) drawCursor(frame);
+}
+
+function drawCursor(frame) {
+  cursorDrawn = performance.now();
+  const cursor = {type: "line", xref: "x", yref: "paper", x0: frame.t, x1: frame.t, y0: 0, y1: 1,
+    line: {color: "#999", width: 1}, visible: frame.phase === "stance"};
+  for (const id of SERIES_PLOTS) Plotly.relayout(id, {shapes: [cursor]});
 }
 
 function step(now) {
@@ -447,6 +448,7 @@ function togglePlay() {
 
 function stopPlaying() {
   if (!animation) return;
+  if (animation.playing) drawCursor(animation.frames[animation.frame]);
   animation.playing = false;
   document.getElementById("play").textContent = "Play";
 }
