@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from actuopt.config import Config, build_config
@@ -268,6 +267,15 @@ def _column(values: pd.Series):
     return [None if not math.isfinite(v) else float(f"{v:.6g}") for v in values.astype(float)]
 
 
+def leading_designs(sweep: SweepFolder) -> list[dict]:
+    """The best designs, with their loss of height against the best in %."""
+    column = sweep.ranking_column
+    order = ranked(sweep).iloc[:NEXT_BEST_COUNT]
+    return [{"ratio": ratio_text(row, sweep.dof), "height_m": float(row[column]),
+             "loss_pct": float(100 * (1 - row[column] / order.iloc[0][column]))}
+            for _, row in order.iterrows()]
+
+
 def sweep_page_data(sweep: SweepFolder) -> dict:
     """Everything the sweep page draws, as JSON-ready data (series encoded apart)."""
     table = sweep.table
@@ -278,9 +286,6 @@ def sweep_page_data(sweep: SweepFolder) -> dict:
     columns["warning"] = table["flags"].str.contains("|".join(WARNING_FLAGS)).tolist()
     index = (series_index(sweep.series, table["hip_ratio"], table["knee_ratio"])
              if sweep.series is not None else [None] * len(table))
-    top = [{"ratio": ratio_text(row, sweep.dof), "height_m": float(row[sweep.ranking_column]),
-            "loss_pct": float(100 * (1 - row[sweep.ranking_column] / order.iloc[0][sweep.ranking_column]))}
-           for _, row in order.iloc[:NEXT_BEST_COUNT].iterrows()]
     return {
         "kind": "sweep",
         "dof": sweep.dof,
@@ -288,7 +293,7 @@ def sweep_page_data(sweep: SweepFolder) -> dict:
         "parameters": parameter_tables(sweep.config),
         "config_text": json.dumps(sweep.summary["config"], indent=1),
         "answer": answer_sentences(sweep),
-        "top": top,
+        "top": leading_designs(sweep),
         "ridge": ridge(sweep),
         "ranking_column": sweep.ranking_column,
         "best": best,
