@@ -68,25 +68,26 @@ def read_sweep_folder(folder: Path) -> SweepFolder:
 # ---------------------------------------------------------------- header
 
 def parameter_tables(config: Config) -> dict[str, list[list[str]]]:
-    """Motor, leg and task parameters as (name, value, note) rows."""
+    """Motor, leg, task and solver parameters as (name, value) rows."""
     motor = config.motor.motor()
     motor_rows = [
-        ["motor", motor.name, motor.source],
-        ["envelope", config.motor.envelope, "box: torque and speed limits; line: and the voltage band"],
-        ["saturation torque Ts", f"{motor.saturation_torque:.4g} N·m", "motor side"],
-        ["free speed S", f"{motor.free_speed:.4g} rad/s", "motor side"],
-        ["line intercept b", f"{motor.line_intercept:.4g} N·m", "motor side"],
-        ["line slope m", f"{motor.line_slope:.4g} N·m·s/rad", ""],
-        ["rotor inertia Jr", f"{motor.rotor_inertia:.4g} kg·m²", ""],
+        ["motor", motor.name],
+        ["envelope", config.motor.envelope],
+        ["saturation torque Ts", f"{motor.saturation_torque:.4g} N·m"],
+        ["free speed S", f"{motor.free_speed:.4g} rad/s"],
+        ["line intercept b", f"{motor.line_intercept:.4g} N·m"],
+        ["line slope m", f"{motor.line_slope:.4g} N·m·s/rad"],
+        ["rotor inertia Jr", f"{motor.rotor_inertia:.4g} kg·m²"],
     ]
     electrical = electrical_data(config)
     if electrical:
-        motor_rows += [["torque constant Kt", f"{electrical['torque_constant']:.4g} N·m/A", ""],
-                       ["phase resistance R", f"{electrical['phase_resistance']:.4g} Ω", ""]]
-    leg = [[key, _text(value), ""] for key, value in config.leg.model_dump().items()]
-    task = [[key, _text(value), ""] for key, value in config.task.model_dump().items()]
-    solver = [[key, _text(value), ""] for key, value in config.solver.model_dump().items()]
-    return {"motor": motor_rows, "leg": leg, "task": task, "solver": solver}
+        motor_rows += [["torque constant Kt", f"{electrical['torque_constant']:.4g} N·m/A"],
+                       ["phase resistance R", f"{electrical['phase_resistance']:.4g} Ω"]]
+    motor_rows.append(["source", motor.source])
+    sections = {"leg": config.leg, "task": config.task, "solver": config.solver}
+    return {"motor (motor side)": motor_rows,
+            **{name: [[key, _text(value)] for key, value in part.model_dump().items()]
+               for name, part in sections.items()}}
 
 
 def _text(value) -> str:

@@ -88,14 +88,18 @@ function drawHeader(facts) {
   document.getElementById("facts").appendChild(tableOf(rows, null, "facts"));
 }
 
+// The parameter tables open in the header; the full configuration stays folded.
 function drawParameters() {
   const grid = element("div", {class: "params-grid"});
   for (const [name, rows] of Object.entries(DATA.parameters)) {
-    grid.appendChild(element("div", {}, [element("h3", {text: name}), tableOf(rows, null, "params")]));
+    grid.appendChild(element("div", {class: "params"}, [element("h3", {text: name}), tableOf(rows, null, "params")]));
   }
   const config = element("details", {}, [element("summary", {text: "resolved configuration (JSON)"}),
     element("pre", {text: DATA.config_text})]);
-  section("Parameters", [grid, config]);
+  const header = document.getElementById("facts");
+  grid.prepend(header.firstChild);  // the run's facts beside the parameters
+  header.appendChild(grid);
+  header.appendChild(config);
 }
 
 function drawAnswer() {
@@ -486,10 +490,10 @@ async function start() {
     drawStudy();
   } else {
     drawHeader(DATA.facts);
+    drawParameters();
     drawAnswer();
     if (DATA.dof === 1 || new Set(T.knee_ratio).size <= 1) drawCurve(); else drawMap();
     drawDetailSections();
-    drawParameters();
     designSeries = await decodeSeries(DATA.series);
     if (DATA.best !== null) selectDesign(DATA.best);
   }
