@@ -15,6 +15,8 @@ def test_default_study_writes_every_sweep_and_compares(tmp_path):
     for name, *_ in SMALL:
         assert (out / name / "results.csv").exists()
         assert (out / name / "summary.json").exists()
+        assert (out / name / "report.html").exists()
+    assert "The best design" in (out / "report.html").read_text()  # the comparison in words
     assert "mini-cheetah-1dof vs seed-1dof: best ratio" in text
     assert "10.5 0.612 m" in text and "no design passed the 1% check" in text
 
