@@ -126,6 +126,15 @@ def run(out, no_figures, quiet):
     click.echo(text)
 
 
+@cli.command()
+@click.argument("folder", type=click.Path(file_okay=False))
+def report(folder):
+    """Write FOLDER/report.html for a sweep folder, or a run folder of several sweeps."""
+    from actuopt.report import write_report
+
+    click.echo(f"wrote {write_report(Path(folder))}")
+
+
 @cli.command("fit-motor")
 @click.argument("csv_file", type=click.Path(dir_okay=False))
 @click.option("--rotor-inertia", type=float, required=True, help="Rotor inertia [kg*m^2].")
