@@ -151,9 +151,6 @@ class SolverConfig(_Section):
     # Warm starts (continuation) reuse the neighbour's multipliers and begin with a small
     # barrier parameter; a failed warm start is retried cold.
     warm_start: bool = True
-    # Compile the program to C (gcc) once per configuration: faster iterations, but the
-    # first solve of each configuration waits for the compiler (seconds to minutes).
-    jit: bool = False
 
     @model_validator(mode="after")
     def _some_start(self):

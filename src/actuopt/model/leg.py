@@ -55,6 +55,7 @@ class LegModel:
     convention: str
     acceleration: ca.Function  # (x, u, p) -> angle accelerations
     ground_force: ca.Function  # (x, u, p) -> vertical ground reaction force
+    stance: ca.Function  # (x, u, p) -> (accelerations, ground force), sharing their work
     mass_matrix: ca.Function  # (angles, p) -> (M_aa, M_ya): angle block and foot-height row
     bias: ca.Function  # (x, p) -> (h_a, h_y): Coriolis + gravity terms
     actuation: ca.Function  # (u) -> generalized forces on the angles
@@ -184,6 +185,7 @@ def build_leg_model(dof: int, convention: str) -> LegModel:
         convention=convention,
         acceleration=f("acceleration", [x, u, p], [accel]),
         ground_force=f("ground_force", [x, u, p], [ground_force]),
+        stance=f("stance", [x, u, p], [accel, ground_force]),
         mass_matrix=f("mass_matrix", [angles, p], [mass_aa, mass_ya]),
         bias=f("bias", [x, p], [bias_a, bias_y]),
         actuation=f("actuation", [u], [actuation]),

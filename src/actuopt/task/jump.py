@@ -114,7 +114,7 @@ class JumpTask:
         task, solver = self.config.task, self.config.solver
         return (self.dof, self.convention, self.envelope, self.free_time,
                 task.countermovement, task.objective, task.transcription, task.intervals,
-                task.mesh_grading, solver.max_iter, solver.tol, solver.warm_start, solver.jit)
+                task.mesh_grading, solver.max_iter, solver.tol, solver.warm_start)
 
     # ------------------------------------------------------------ symbolic pieces
     @staticmethod

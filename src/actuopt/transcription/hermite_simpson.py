@@ -28,7 +28,7 @@ class HermiteSimpson(Transcription):
     def add_dynamics(self):
         x, u = self.states, self.controls
         u_nodes, u_mid = u, 0.5 * (u[:, :-1] + u[:, 1:])
-        slope = self.vector_field(x, u_nodes)
+        slope, force_nodes = self.stance_dynamics(x, u_nodes)
         h = ca.repmat(self.steps, x.shape[0], 1)
         # Separated form: the midpoint states are variables of their own, tied to the
         # nodes by the Hermite interpolant. The same discrete problem as substituting
@@ -39,14 +39,12 @@ class HermiteSimpson(Transcription):
         interpolant = 0.5 * (x[:, :-1] + x[:, 1:]) + h / 8 * (slope[:, :-1] - slope[:, 1:])
         self._consistent_midpoints = interpolant
         self.opti.subject_to(ca.vec(x_mid - interpolant) == 0)
-        slope_mid = self.vector_field(x_mid, u_mid)
+        slope_mid, force_mid = self.stance_dynamics(x_mid, u_mid)
         defect = x[:, 1:] - x[:, :-1] - h / 6 * (slope[:, :-1] + 4 * slope_mid + slope[:, 1:])
         self.opti.subject_to(ca.vec(defect) == 0)
         self.add_motor_constraints(ca.horzcat(x, x_mid), ca.horzcat(u_nodes, u_mid))
         self.add_state_constraints(ca.horzcat(x[:, 1:], x_mid))
         # Interleave node and midpoint forces in time order.
-        force_nodes = self.force_at_columns(x, u_nodes)
-        force_mid = self.force_at_columns(x_mid, u_mid)
         columns = []
         for k in range(self.intervals):
             columns += [force_nodes[:, k], force_mid[:, k]]

@@ -16,13 +16,13 @@ class Trapezoidal(Transcription):
 
     def add_dynamics(self):
         x, u = self.states, self.controls
-        slope = self.vector_field(x, u)
+        slope, force = self.stance_dynamics(x, u)
         self.opti.subject_to(
             ca.vec(x[:, 1:] - x[:, :-1] - ca.repmat(self.steps, x.shape[0], 1) / 2
                    * (slope[:, :-1] + slope[:, 1:])) == 0)
         self.add_motor_constraints(x, u)
         self.add_state_constraints(x[:, 1:])
-        return self.force_at_columns(x, u)
+        return force
 
     def control_at(self, t, controls, stance_time):
         t = np.atleast_1d(np.asarray(t, float))
