@@ -18,12 +18,10 @@ Designs that fail the check (``solver.refine = "failed_checks"``) or are anomalo
 
 from __future__ import annotations
 
+import functools
 import math
-import multiprocessing
-import os
 import re
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -32,10 +30,17 @@ import pandas as pd
 
 from actuopt.config import Config
 from actuopt.errors import ConfigError
+from actuopt.execution import Backend, LocalBackend, Task, TaskDone
+from actuopt.guard import DesignTimeout, deadline, failed_result, nonfinite_reason, one_line
 from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult
+from actuopt.store import SweepStore, design_key
 
 COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_resim_error",
                              "checked_height_m"]
+# A batch (one task) is this many designs or more, in whole hip rows: seconds of work.
+# The split depends on the grid only, so that results do not depend on the back end
+# or on the number of workers, and a resumed sweep solves the same batches again.
+BATCH_DESIGNS = 8
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 
 
@@ -101,8 +106,13 @@ def _neighbours(i, j, n_hip, n_knee, direction):
             yield a, b
 
 
-def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, total=None):
-    """Forward and backward continuation passes over one block of grid rows."""
+def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, total=None,
+                 timeout=None):
+    """Forward and backward continuation passes over one block of grid rows.
+
+    A design that raises, runs past ``timeout`` seconds (both passes together) or
+    returns non-finite numbers is recorded as failed with its reason.
+    """
     solver = DesignSolver(config)
     shape = (len(hips), len(knee_values))
     results, raws, runs = {}, {}, {}
@@ -124,17 +134,37 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
         result["solve_time_s"] = sum(r.solve_time for r in runs[(i, j)]) + time.perf_counter() - t0
         results[(i, j)], raws[(i, j)] = result, raw
 
+    spent = {}
+
+    def guarded_solve_at(i, j, direction):
+        if (i, j) in spent and "error" in results[(i, j)]:
+            return  # failed already: not worth another timeout
+        started = time.perf_counter()
+        try:
+            with deadline(timeout and max(timeout - spent.get((i, j), 0.0), 1e-3)):
+                solve_at(i, j, direction)
+            reason = nonfinite_reason(results[(i, j)])
+        except DesignTimeout as exc:
+            reason = str(exc)
+        except Exception as exc:
+            reason = one_line(exc)
+        spent[(i, j)] = spent.get((i, j), 0.0) + time.perf_counter() - started
+        if reason:
+            results[(i, j)] = failed_result(hips[i], knee_values[j], reason, spent[(i, j)])
+            raws[(i, j)] = None
+            runs.setdefault((i, j), [])
+
     done = offset
     for i in range(shape[0]):
         for j in range(shape[1]):
-            solve_at(i, j, +1)
+            guarded_solve_at(i, j, +1)
             done += 1
             if progress:
                 progress(done, total, results[(i, j)])
     if continuation and shape[0] * shape[1] > 1:
         for i in reversed(range(shape[0])):
             for j in reversed(range(shape[1])):
-                solve_at(i, j, -1)
+                guarded_solve_at(i, j, -1)
     outcomes = {key: [(r.start, r.success, _height(solver, results[key], r)) for r in attempt]
                 for key, attempt in runs.items()}
     mode, accuracy = config.solver.refine, config.solver.accuracy
@@ -151,18 +181,31 @@ def _height(solver, result, raw):
     return solver.task.height(raw.states[:, -1], solver.task.parameters(result["hip_ratio"], knee))
 
 
-def _block_job(args):
-    config, hips, knee_values = args
-    return _solve_block(config, hips, knee_values)
+def grid_batches(n_hip: int, n_knee: int, batch_designs: int = BATCH_DESIGNS) -> list[np.ndarray]:
+    """Contiguous blocks of hip rows, each at least ``batch_designs`` designs (but the last)."""
+    rows = max(1, math.ceil(batch_designs / n_knee))
+    return [np.arange(start, min(start + rows, n_hip)) for start in range(0, n_hip, rows)]
+
+
+def _batch_id(rows) -> str:
+    return f"rows {int(rows[0])}-{int(rows[-1])}"
 
 
 def run_sweep(config: Config, hips, knees=None,
               progress: Callable[[int, int, JumpResult], None] | None = None,
-              workers: int | None = None) -> SweepResult:
+              workers: int | None = None, *, backend: Backend | None = None,
+              store: SweepStore | None = None, timeout: float | None = None,
+              monitor=None, batch_designs: int = BATCH_DESIGNS) -> SweepResult:
     """Solve every design of the grid ``hips`` x ``knees`` and return the checked table.
 
-    With several workers the hip values are split into contiguous blocks, one process
-    each; designs on block edges then get one more continuation start from across.
+    The hip rows are split into batches (:func:`grid_batches`) that ``backend`` runs
+    (default: ``workers`` local processes). With a ``store``, designs found there are
+    not solved again and each batch is stored as it completes. Designs on batch edges
+    then get one more continuation start from across the edge; flags, refinement of
+    anomalies and diagnosis follow, in this process.
+
+    ``progress(done, total, result)`` is called for each design as its batch completes;
+    ``monitor`` (:class:`actuopt.progress.SweepMonitor`) gets the finer events.
     """
     started = time.perf_counter()
     dof = config.leg.dof
@@ -175,31 +218,44 @@ def run_sweep(config: Config, hips, knees=None,
     _check_ratios(hips, "hip")
     if dof == 2:
         _check_ratios(knee_values, "knee")
-    total = len(hips) * len(knee_values)
-    workers = max(1, min(workers or os.cpu_count() or 1, len(hips)))
-    blocks = [b for b in np.array_split(np.arange(len(hips)), workers) if len(b)]
+    shape = (len(hips), len(knee_values))
+    blocks = grid_batches(*shape, batch_designs)
+    keys = {(i, j): design_key(hips[i], knee_values[j]) for i in range(shape[0])
+            for j in range(shape[1])}
+    stored = store.load(keys.values()) if store else {}
     results, raws, outcomes = {}, {}, {}
-    if len(blocks) == 1:
-        parts = [_solve_block(config, hips, knee_values, progress, 0, total)]
-    else:
-        context = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(len(blocks), mp_context=context) as pool:
-            futures = [pool.submit(_block_job, (config, hips[b], knee_values)) for b in blocks]
-            parts = []
-            done = 0
-            for future in futures:
-                parts.append(future.result())
-                done += len(parts[-1][0])
-                if progress:
-                    last = list(parts[-1][0].values())[-1]
-                    progress(done, total, last)
-    for block, (res, raw, out) in zip(blocks, parts):
-        for (i, j), value in res.items():
-            key = (int(block[i]), j)
-            results[key], raws[key], outcomes[key] = value, raw[(i, j)], out[(i, j)]
+    for index, key in keys.items():
+        if key in stored:
+            results[index], raws[index], outcomes[index] = stored[key]
+    todo = [rows for rows in blocks
+            if any((int(i), j) not in results for i in rows for j in range(shape[1]))]
+    backend = backend or LocalBackend(workers)
+    if monitor:
+        monitor.started(total=len(keys), stored=len(results), batches=len(todo),
+                        backend=backend.description)
+    tasks = [Task(_batch_id(rows), (config, hips[rows], knee_values)) for rows in todo]
+    rows_of = {task.id: rows for task, rows in zip(tasks, todo)}
+    solve_batch = functools.partial(_solve_block, timeout=timeout)
+    done = len(results)
+    for finished in backend.run(solve_batch, tasks,
+                                on_design=monitor.design if monitor else None,
+                                on_retry=monitor.retry if monitor else None):
+        rows = rows_of[finished.task.id]
+        designs = _batch_designs(finished, rows, hips, knee_values, stored, keys)
+        if store:
+            store.add_batch(finished.task.id, finished.worker, designs.values())
+        for index, (result, raw, outcome) in designs.items():
+            results[index], raws[index], outcomes[index] = result, raw, outcome
+        if monitor:
+            monitor.batch(finished.task.id, [d[0] for d in designs.values()],
+                          finished.worker, finished.error)
+        for result, _, _ in designs.values():
+            done += 1
+            if progress:
+                progress(done, len(keys), result)
+
     if len(blocks) > 1 and config.solver.continuation:
         _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values))
-    shape = (len(hips), len(knee_values))
     _cross_design_flags(config, results, shape)
     if config.solver.refine in ("anomalies", "failed_checks"):
         _refine(config, results, [k for k, r in results.items()
@@ -210,6 +266,27 @@ def run_sweep(config: Config, hips, knees=None,
                           for j in range(shape[1])], columns=COLUMNS + ["success"])
     by_key = {_key(r["hip_ratio"], r["knee_ratio"]): r for r in results.values()}
     return SweepResult(config, table, by_key, time.perf_counter() - started)
+
+
+def _batch_designs(finished: TaskDone, rows, hips, knee_values, stored, keys) -> dict:
+    """``{grid index: (result, raw, outcomes)}`` of a finished batch.
+
+    A failed task fails each of its designs with the task's reason; a design already in
+    the store (batch edges move when a store is extended by another grid) keeps its
+    stored solution, so that this run and the store agree.
+    """
+    designs = {}
+    for i, row in enumerate(rows):
+        for j, knee in enumerate(knee_values):
+            index = (int(row), j)
+            if keys[index] in stored:
+                designs[index] = stored[keys[index]]
+            elif finished.error is not None:
+                designs[index] = (failed_result(hips[row], knee, finished.error), None, [])
+            else:
+                res, raw, out = finished.value
+                designs[index] = (res[(i, j)], raw[(i, j)], out.get((i, j), []))
+    return designs
 
 
 def _check_ratios(values, joint):
@@ -226,9 +303,9 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
         for i, neighbour in ((int(left[-1]), int(right[0])), (int(right[0]), int(left[-1]))):
             for j in range(n_knee):
                 raw = raws.get((neighbour, j))
-                if raw is None:
-                    continue
                 result = results[(i, j)]
+                if raw is None or "error" in result:  # an outright failure stays failed
+                    continue
                 knee = None if config.leg.dof == 1 else result["knee_ratio"]
                 p = solver.task.parameters(result["hip_ratio"], knee)
                 attempt = solver.transcription.solve(p, raw.as_guess())

@@ -1,0 +1,244 @@
+"""Where batches run: local worker processes, or a Dask distributed cluster.
+
+Both back ends take a batch function and a list of :class:`Task` and yield a
+:class:`TaskDone` as each task completes, in completion order. The batch function is
+called as ``func(*task.args, progress=report)`` in a worker process, where
+``report(done, total, result)`` tells the driver that one more design finished
+(the local back end forwards these as they happen; Dask reports none, the driver
+counts a batch's designs when the batch completes).
+
+A task whose worker process dies is run again, up to ``retries`` more times; an
+exception raised by the batch function itself ends that task with its reason.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import queue as queue_module
+import socket
+import uuid
+from abc import ABC, abstractmethod
+from collections import Counter
+from concurrent.futures import FIRST_COMPLETED, wait
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from typing import Callable, Iterator
+
+from actuopt.errors import ActuoptError
+from actuopt.guard import one_line
+
+RETRIES = 2
+_POLL_S = 0.2
+
+
+@dataclass(frozen=True)
+class Task:
+    id: str
+    args: tuple
+
+
+@dataclass
+class TaskDone:
+    task: Task
+    value: object = None  # what the batch function returned; None if the task failed
+    worker: str = ""  # host:pid of the worker process that ran it
+    error: str | None = None  # why the task failed
+
+
+# Called in the driver: on_design(task_id, success) per finished design,
+# on_retry(task_id, reason) when a task is run again.
+DesignCallback = Callable[[str, bool], None]
+
+
+class Backend(ABC):
+    @abstractmethod
+    def run(self, func, tasks: list[Task], on_design: DesignCallback | None = None,
+            on_retry: Callable[[str, str], None] | None = None) -> Iterator[TaskDone]:
+        """Run every task; yield each as it completes."""
+
+    def close(self):
+        """Release the back end's resources."""
+
+    @property
+    @abstractmethod
+    def description(self) -> str:
+        """What the log says about where the sweep runs."""
+
+
+def worker_name() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+# ---------------------------------------------------------------- local processes
+
+_events = None  # the worker's queue of design events, set by the pool initializer
+
+
+def _init_worker(events):
+    global _events
+    _events = events
+
+
+def _call_local(func, args, task_id):
+    def report(done, total, result):
+        _events.put((task_id, bool(result["success"])))
+
+    return func(*args, progress=report), worker_name()
+
+
+class LocalBackend(Backend):
+    """A pool of forked worker processes on this machine; each builds its solvers once.
+
+    With one worker the tasks run in this process (no fork, no pickling).
+    """
+
+    def __init__(self, workers: int | None = None, retries: int = RETRIES):
+        self.workers = max(1, workers or os.cpu_count() or 1)
+        self.retries = retries
+
+    @property
+    def description(self) -> str:
+        return f"local, {self.workers} worker processes"
+
+    def run(self, func, tasks, on_design=None, on_retry=None):
+        if self.workers == 1:
+            yield from _run_here(func, tasks, on_design)
+            return
+        pending = {task.id: task for task in tasks}
+        attempts = Counter()
+        context = multiprocessing.get_context("fork")
+        while pending:
+            # A fresh queue per pool: a worker killed while writing may leave a lock held.
+            events = context.Queue()
+            pool = ProcessPoolExecutor(min(self.workers, len(pending)), mp_context=context,
+                                       initializer=_init_worker, initargs=(events,))
+            futures = {pool.submit(_call_local, func, task.args, task.id): task
+                       for task in pending.values()}
+            try:
+                while futures:
+                    done, _ = wait(futures, timeout=_POLL_S, return_when=FIRST_COMPLETED)
+                    _drain(events, on_design)
+                    for future in done:
+                        task = futures.pop(future)
+                        yield self._outcome(future, task)
+                        del pending[task.id]
+            except BrokenProcessPool:
+                # Which worker died is not known: every unfinished task counts an attempt.
+                for task in list(futures.values()):
+                    attempts[task.id] += 1
+                    if attempts[task.id] > self.retries:
+                        del pending[task.id]
+                        yield TaskDone(task, error=f"worker process died "
+                                                   f"({attempts[task.id]} attempts)")
+                    elif on_retry:
+                        on_retry(task.id, "worker process died")
+            finally:
+                pool.shutdown(wait=False, cancel_futures=True)
+                events.close()
+
+    @staticmethod
+    def _outcome(future, task) -> TaskDone:
+        try:
+            value, worker = future.result()
+        except BrokenProcessPool:
+            raise
+        except Exception as exc:  # the batch function itself failed
+            return TaskDone(task, error=one_line(exc))
+        return TaskDone(task, value, worker)
+
+
+def _run_here(func, tasks, on_design):
+    """One worker: run the tasks in this process, one after the other."""
+    for task in tasks:
+        def report(done, total, result, task_id=task.id):
+            if on_design:
+                on_design(task_id, bool(result["success"]))
+
+        try:
+            value = func(*task.args, progress=report)
+        except Exception as exc:  # the batch function itself failed
+            yield TaskDone(task, error=one_line(exc))
+            continue
+        yield TaskDone(task, value, worker_name())
+
+
+def _drain(events, on_design):
+    while True:
+        try:
+            task_id, success = events.get_nowait()
+        except (queue_module.Empty, OSError, ValueError):
+            return
+        if on_design:
+            on_design(task_id, success)
+
+
+# ---------------------------------------------------------------- Dask
+
+def _call_dask(func, args):
+    return func(*args, progress=None), worker_name()
+
+
+class DaskBackend(Backend):
+    """The workers of a running Dask distributed scheduler (``tcp://HOST:PORT``)."""
+
+    def __init__(self, address: str, retries: int = RETRIES, connect_timeout: float = 10):
+        from distributed import Client
+
+        self.address = address
+        self.retries = retries
+        try:
+            self.client = Client(address, timeout=connect_timeout, set_as_default=False)
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            raise ActuoptError(f"cannot reach the Dask scheduler at {address!r}: "
+                               f"{one_line(exc)}") from None
+
+    @property
+    def description(self) -> str:
+        return f"dask scheduler {self.address}"
+
+    def run(self, func, tasks, on_design=None, on_retry=None):
+        from distributed import as_completed
+
+        run_id = uuid.uuid4().hex[:8]
+        attempts = Counter()
+
+        def submit(task):
+            key = f"actuopt-{run_id}-{task.id}-{attempts[task.id]}"
+            return self.client.submit(_call_dask, func, task.args, key=key, pure=False)
+
+        futures = {submit(task): task for task in tasks}
+        completed = as_completed(list(futures))
+        for future in completed:
+            task = futures.pop(future)
+            try:
+                value, worker = future.result()
+            except Exception as exc:
+                if _lost_worker(exc) and attempts[task.id] < self.retries:
+                    attempts[task.id] += 1
+                    if on_retry:
+                        on_retry(task.id, one_line(exc))
+                    again = submit(task)
+                    futures[again] = task
+                    completed.add(again)
+                    continue
+                yield TaskDone(task, error=one_line(exc))
+                continue
+            yield TaskDone(task, value, worker)
+
+    def close(self):
+        self.client.close()
+
+
+def _lost_worker(exc) -> bool:
+    from distributed import KilledWorker
+    from distributed.client import FutureCancelledError
+
+    return isinstance(exc, (KilledWorker, FutureCancelledError, BrokenProcessPool, OSError))
+
+
+def make_backend(workers: int | None = None, scheduler: str | None = None) -> Backend:
+    if scheduler:
+        return DaskBackend(scheduler)
+    return LocalBackend(workers)

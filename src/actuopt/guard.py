@@ -1,0 +1,93 @@
+"""Per-design failure handling: a wall-clock deadline, exceptions, non-finite numbers.
+
+A design that raises, runs past its deadline or returns non-finite numbers becomes a
+failed result with its reason, so that the rest of its batch goes on.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import signal
+import threading
+
+import numpy as np
+
+from actuopt.solve import JumpResult
+
+# After the deadline the alarm repeats at this period. CasADi turns an exception raised
+# inside an Ipopt solve into a stop of that solve ("NonIpopt_Exception_Thrown") and
+# swallows it, so each later solve of the design is stopped too, and the design is
+# reported as timed out when its body ends, whether or not the exception got through.
+_REPEAT_S = 0.05
+_FINITE_KEYS = ("height_m", "takeoff_velocity_mps", "stance_time_s")
+
+
+class DesignTimeout(BaseException):
+    """The design ran past its deadline (a BaseException: no ``except Exception`` eats it)."""
+
+
+def deadlines_available() -> bool:
+    """SIGALRM deadlines work only in a process's main thread (on POSIX)."""
+    return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+
+
+@contextlib.contextmanager
+def deadline(seconds: float | None):
+    """Raise :class:`DesignTimeout` in the body once ``seconds`` of wall time have passed."""
+    if not seconds or not deadlines_available():
+        yield
+        return
+
+    reason = f"timeout after {seconds:g}s"
+    expired = []
+
+    def expire(signum, frame):
+        expired.append(True)
+        raise DesignTimeout(reason)
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds, _REPEAT_S)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    if expired:
+        raise DesignTimeout(reason)
+
+
+def failed_result(hip, knee, reason: str, solve_time: float = 0.0) -> JumpResult:
+    """A design that failed outright: no height, its reason in ``status`` and ``error``.
+
+    The fields are those of a design whose every start failed (see ``solve.py``);
+    ``error`` marks a design that raised, timed out or returned non-finite numbers.
+    """
+    nan = math.nan
+    return JumpResult(success=False, status=f"failed: {reason}", message=reason,
+                      hip_ratio=float(hip), knee_ratio=nan if knee is None else float(knee),
+                      height_m=nan, takeoff_velocity_mps=nan, stance_time_s=nan,
+                      flags="failed", resim_height_m=nan, resim_error=nan,
+                      resim_min_ground_force_n=nan, best_start="", start_spread=nan,
+                      bang_bang_fraction=nan, foot_travel_m=nan, starts=0, iterations=0,
+                      solve_time_s=float(solve_time), start_heights={}, artefact="",
+                      error=reason)
+
+
+def nonfinite_reason(result: JumpResult) -> str | None:
+    """Why a successful result cannot be trusted, if one of its numbers is not finite."""
+    if not result["success"]:
+        return None
+    for key in _FINITE_KEYS:
+        if not np.isfinite(result[key]):
+            return f"non-finite {key}"
+    for key in ("angles", "torque", "ground_force"):
+        if key in result and not np.all(np.isfinite(np.asarray(result[key], float))):
+            return f"non-finite {key}"
+    return None
+
+
+def one_line(exc: BaseException) -> str:
+    """An exception as one short line: its type and the first line of its message."""
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0][:200]}" if text else type(exc).__name__

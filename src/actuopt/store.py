@@ -1,0 +1,151 @@
+"""The crash-safe store of a sweep: ``DIR/store.sqlite``.
+
+Each finished batch is written in one SQLite transaction (write-ahead log), so a crash
+at any moment leaves the store holding whole batches only. Designs are keyed by their
+gear ratios; each row keeps the design's result, its raw solution and the outcomes of
+its starts (pickled, zlib-compressed), which is all the post-phases and the written
+products need. A meta table holds the configuration's fingerprint, which a resumed
+sweep must match.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import pickle
+import sqlite3
+import time
+import zlib
+from pathlib import Path
+
+from actuopt import __version__
+from actuopt.config import Config
+from actuopt.errors import ActuoptError
+
+STORE_NAME = "store.sqlite"
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS designs (
+    hip REAL NOT NULL,
+    knee REAL NOT NULL,          -- -1 for a 1DoF leg (SQLite keys treat NULLs as distinct)
+    batch TEXT NOT NULL,
+    worker TEXT NOT NULL,
+    finished_at REAL NOT NULL,
+    success INTEGER NOT NULL,
+    payload BLOB NOT NULL,       -- zlib(pickle((result, raw, outcomes)))
+    PRIMARY KEY (hip, knee)
+);
+"""
+
+
+def design_key(hip, knee) -> tuple[float, float]:
+    """The store's key of a design: its ratios rounded as the grid rounds them."""
+    knee = -1.0 if knee is None or (isinstance(knee, float) and math.isnan(knee)) else knee
+    return round(float(hip), 10), round(float(knee), 10)
+
+
+class SweepStore:
+    """Solved designs of one configuration, kept in ``folder/store.sqlite``."""
+
+    def __init__(self, folder: Path):
+        self.path = Path(folder) / STORE_NAME
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._db = sqlite3.connect(self.path, timeout=30, isolation_level=None)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=FULL")
+        self._db.executescript(_SCHEMA)
+
+    @classmethod
+    def open_for(cls, folder: Path, config: Config, force: bool = False) -> "SweepStore":
+        """The store of ``folder`` for ``config``: created, resumed, or (``force``) wiped.
+
+        A store of a different configuration is refused: its designs would mix with ours.
+        """
+        store = cls(folder)
+        stored = store.meta().get("fingerprint")
+        fingerprint = config.fingerprint()
+        if stored is not None and stored != fingerprint:
+            if not force:
+                store.close()
+                raise ActuoptError(f"{folder} holds a sweep of a different configuration "
+                                   f"(fingerprint {stored}); use --force to start afresh")
+        if force or stored != fingerprint:
+            store.reset(config)
+        return store
+
+    def reset(self, config: Config):
+        """Forget every design and record ``config`` as the store's configuration."""
+        with self._transaction():
+            self._db.execute("DELETE FROM designs")
+            self._db.execute("DELETE FROM meta")
+            self._set_meta(fingerprint=config.fingerprint(), version=__version__,
+                           created_at=repr(time.time()),
+                           config=json.dumps(config.model_dump(mode="json"), sort_keys=True))
+
+    def record_grid(self, hips, knees):
+        """Remember the grid of the latest run (the store may hold designs of earlier grids)."""
+        grid = {"hip": [float(h) for h in hips],
+                "knee": None if knees is None else [float(k) for k in knees]}
+        with self._transaction():
+            self._set_meta(grid=json.dumps(grid))
+
+    def meta(self) -> dict:
+        return dict(self._db.execute("SELECT key, value FROM meta"))
+
+    def solved_keys(self) -> set[tuple[float, float]]:
+        return {(hip, knee) for hip, knee in self._db.execute("SELECT hip, knee FROM designs")}
+
+    def count(self) -> int:
+        return self._db.execute("SELECT COUNT(*) FROM designs").fetchone()[0]
+
+    def add_batch(self, batch: str, worker: str, designs):
+        """Store one batch's designs, ``(result, raw, outcomes)`` each, in one transaction.
+
+        A design already stored (a batch run twice after a lost worker) keeps its first row.
+        """
+        now = time.time()
+        rows = [(*design_key(result["hip_ratio"], result["knee_ratio"]), batch, worker, now,
+                 int(bool(result["success"])), _pack((result, raw, outcomes)))
+                for result, raw, outcomes in designs]
+        with self._transaction():
+            self._db.executemany("INSERT OR IGNORE INTO designs VALUES (?, ?, ?, ?, ?, ?, ?)",
+                                 rows)
+
+    def load(self, keys) -> dict:
+        """``{key: (result, raw, outcomes)}`` for the stored designs among ``keys``."""
+        wanted = set(keys)
+        found = {}
+        for hip, knee, payload in self._db.execute("SELECT hip, knee, payload FROM designs"):
+            if (hip, knee) in wanted:
+                found[(hip, knee)] = _unpack(payload)
+        return found
+
+    def close(self):
+        self._db.close()
+
+    def _set_meta(self, **values):
+        self._db.executemany("INSERT OR REPLACE INTO meta VALUES (?, ?)", values.items())
+
+    def _transaction(self):
+        return _Transaction(self._db)
+
+
+class _Transaction:
+    """BEGIN IMMEDIATE ... COMMIT, rolled back on error (the connection is autocommit)."""
+
+    def __init__(self, db):
+        self._db = db
+
+    def __enter__(self):
+        self._db.execute("BEGIN IMMEDIATE")
+
+    def __exit__(self, kind, value, traceback):
+        self._db.execute("ROLLBACK" if kind else "COMMIT")
+
+
+def _pack(value) -> bytes:
+    return zlib.compress(pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL), 6)
+
+
+def _unpack(blob: bytes):
+    return pickle.loads(zlib.decompress(blob))
