@@ -19,23 +19,42 @@ config_options = [
 ]
 
 
-def with_config(func):
-    for option in reversed(config_options):
-        func = option(func)
-    return func
+engine_options = [
+    click.option("--workers", type=click.IntRange(min=1),
+                 help="Local worker processes [default: all cores]."),
+    click.option("--scheduler", metavar="tcp://HOST:PORT",
+                 help="Run on the workers of this Dask distributed scheduler instead."),
+    click.option("--timeout", type=click.FloatRange(min=0, min_open=True), metavar="SECONDS",
+                 help="Record a design still solving after this long as failed."),
+    click.option("--force", is_flag=True,
+                 help="Start afresh in DIR even if it holds a sweep of another configuration."),
+    click.option("--log", "log_file", type=click.Path(dir_okay=False),
+                 help="Append one JSON line per design (and start/finish events) to FILE."),
+    click.option("--quiet", is_flag=True, help="No progress bar."),
+]
 
 
-def _progress(quiet):
-    if quiet or not sys.stderr.isatty():
-        return None
+def _with(options):
+    def decorate(func):
+        for option in reversed(options):
+            func = option(func)
+        return func
 
-    def report(done, total, result):
-        height = result["height_m"]
-        text = "failed" if not result["success"] else f"{height:.3f} m"
-        click.echo(f"\r[{done}/{total}] hip {result['hip_ratio']:g} -> {text}   ",
-                   err=True, nl=done == total)
+    return decorate
 
-    return report
+
+with_config = _with(config_options)
+with_engine = _with(engine_options)
+
+
+def _engine(workers, scheduler, timeout, force, log_file, quiet) -> dict:
+    """The keyword arguments of a sweep's execution, from the engine options."""
+    from actuopt.progress import SweepMonitor
+
+    if workers is not None and scheduler is not None:
+        raise ActuoptError("give --workers or --scheduler, not both")
+    return dict(workers=workers, scheduler=scheduler, timeout=timeout, force=force,
+                monitor=SweepMonitor(bar=not quiet, log=log_file))
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -89,9 +108,13 @@ def _report_design(result):
 @click.option("--knee", metavar="START:STOP:STEP", help="Knee gear ratios (2DoF).")
 @click.option("--out", type=click.Path(file_okay=False), required=True)
 @click.option("--no-figures", is_flag=True, help="Skip the figures and animation.")
-@click.option("--quiet", is_flag=True, help="No progress output.")
-def sweep(preset, config_file, overrides, hip, knee, out, no_figures, quiet):
-    """Sweep a grid of gear ratios into DIR/results.csv and DIR/summary.json."""
+@with_engine
+def sweep(preset, config_file, overrides, hip, knee, out, no_figures, **engine):
+    """Sweep a grid of gear ratios into DIR/results.csv and DIR/summary.json.
+
+    Solved designs are kept in DIR/store.sqlite as each batch completes: running the
+    same command again resumes a sweep that was interrupted.
+    """
     from actuopt.study import run_and_write_sweep
     from actuopt.sweep import parse_range
 
@@ -102,8 +125,12 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, quiet):
         raise ActuoptError("a 2DoF sweep needs --knee START:STOP:STEP")
     if config.leg.dof == 1 and knees is not None:
         raise ActuoptError("a 1DoF leg has no knee gear ratio")
-    result = run_and_write_sweep(config, hips, knees, Path(out), figures=not no_figures,
-                                 progress=_progress(quiet))
+    options = _engine(**engine)
+    try:
+        result = run_and_write_sweep(config, hips, knees, Path(out), figures=not no_figures,
+                                     **options)
+    finally:
+        options["monitor"].close()
     best = result.best
     if best is None:
         click.echo("no design solved")
@@ -117,12 +144,19 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, quiet):
 @cli.command()
 @click.option("--out", type=click.Path(file_okay=False), default="actuopt-out", show_default=True)
 @click.option("--no-figures", is_flag=True, help="Skip the figures and animations.")
-@click.option("--quiet", is_flag=True, help="No progress output.")
-def run(out, no_figures, quiet):
-    """The paper's studies under the seed and physical conventions, side by side."""
+@with_engine
+def run(out, no_figures, **engine):
+    """The paper's studies under the seed and physical conventions, side by side.
+
+    Each study is a resumable sweep folder inside DIR.
+    """
     from actuopt.study import run_default_study
 
-    text = run_default_study(Path(out), figures=not no_figures, progress=_progress(quiet))
+    options = _engine(**engine)
+    try:
+        text = run_default_study(Path(out), figures=not no_figures, **options)
+    finally:
+        options["monitor"].close()
     click.echo(text)
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -55,7 +56,44 @@ def solution_record(result, config: Config) -> dict:
 
 
 def write_json(path: Path, data):
-    path.write_text(json.dumps(_plain(data), indent=1) + "\n")
+    with atomic_file(path) as scratch:
+        scratch.write_text(json.dumps(_plain(data), indent=1) + "\n")
+
+
+@contextlib.contextmanager
+def atomic_file(path: Path):
+    """Yield a scratch path beside ``path``; on success it replaces ``path`` at once.
+
+    A crash leaves the old file (or none), never a half-written one.
+    """
+    path = Path(path)
+    scratch = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        yield scratch
+        os.replace(scratch, path)
+    finally:
+        scratch.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def replaced_folder(path: Path):
+    """Yield a scratch folder beside ``path``; on success it takes the place of ``path``.
+
+    The old folder is moved aside and deleted only once the new one is in place.
+    """
+    path = Path(path)
+    scratch = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    try:
+        yield scratch
+    except BaseException:
+        shutil.rmtree(scratch, ignore_errors=True)
+        raise
+    old = path.with_name(f".{path.name}.old")
+    shutil.rmtree(old, ignore_errors=True)
+    if path.exists():
+        path.rename(old)
+    scratch.rename(path)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 @contextlib.contextmanager

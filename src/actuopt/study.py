@@ -2,31 +2,82 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import numpy as np
 
 from actuopt.config import Config, load_config
-from actuopt.output import solution_record, staged_output, sweep_summary, write_json
+from actuopt.errors import ActuoptError
+from actuopt.execution import Backend, make_backend
+from actuopt.output import (atomic_file, replaced_folder, solution_record, sweep_summary,
+                            write_json)
+from actuopt.store import STORE_NAME, SweepStore
 from actuopt.sweep import SweepResult, parse_range, run_sweep
+
+# What a sweep folder holds besides its store; each is written whole at the end.
+PRODUCTS = ("results.csv", "summary.json", "best_solution.json", "figures")
 
 
 def write_sweep(result: SweepResult, folder: Path, figures=True):
-    result.table.drop(columns=["success"]).to_csv(folder / "results.csv", index=False)
+    """The sweep's products in ``folder``, each file replaced whole (never half-written)."""
+    with atomic_file(folder / "results.csv") as scratch:
+        result.table.drop(columns=["success"]).to_csv(scratch, index=False)
     write_json(folder / "summary.json", sweep_summary(result))
     best = result.best
     if best is not None:
         write_json(folder / "best_solution.json", solution_record(best, result.config))
+    else:
+        (folder / "best_solution.json").unlink(missing_ok=True)
     if figures:
         from actuopt.plots import sweep_figures
-        sweep_figures(result, folder / "figures")
+        with replaced_folder(folder / "figures") as scratch:
+            sweep_figures(result, scratch)
+
+
+def open_sweep_folder(out: Path, config: Config, force=False) -> SweepStore:
+    """The store of sweep folder ``out``: new, resumed, or (``force``) started afresh.
+
+    A folder that holds other files but no store is not ours to write into, and a
+    store of another configuration is refused (unless ``force``).
+    """
+    out = Path(out)
+    if out.is_dir() and any(out.iterdir()) and not (out / STORE_NAME).exists() and not force:
+        raise ActuoptError(f"{out} is not empty and holds no sweep store; "
+                           "use --force to sweep into it")
+    store = SweepStore.open_for(out, config, force)
+    if store.count() == 0:  # products of an earlier configuration must not outlive it
+        for name in PRODUCTS:
+            path = out / name
+            if path.is_dir():
+                shutil.rmtree(path)
+            else:
+                path.unlink(missing_ok=True)
+    return store
 
 
 def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, progress=None,
-                        workers=None) -> SweepResult:
-    result = run_sweep(config, hips, knees, progress, workers)
-    with staged_output(out) as stage:
-        write_sweep(result, stage, figures)
+                        workers=None, *, scheduler: str | None = None,
+                        backend: Backend | None = None, timeout: float | None = None,
+                        force=False, monitor=None) -> SweepResult:
+    """Sweep into folder ``out``, resuming the designs its store holds; write the products.
+
+    Each batch is stored as it completes, so a sweep that is killed resumes where it was.
+    """
+    own_backend = backend is None
+    backend = backend or make_backend(workers, scheduler)  # a bad address fails here, first
+    try:
+        store = open_sweep_folder(out, config, force)
+        try:
+            store.record_grid(hips, knees)
+            result = run_sweep(config, hips, knees, progress, backend=backend, store=store,
+                               timeout=timeout, monitor=monitor)
+        finally:
+            store.close()
+        write_sweep(result, Path(out), figures)
+    finally:
+        if own_backend:
+            backend.close()
     return result
 
 
@@ -68,24 +119,36 @@ def _best_text(sweep: SweepResult) -> str:
                    f"({n}/{len(sweep.table)} designs checked)")
 
 
-def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES) -> str:
-    """Run the paper's studies under both conventions; return the text summary."""
+def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES, *,
+                      workers=None, scheduler=None, timeout=None, force=False,
+                      monitor=None) -> str:
+    """Run the paper's studies under both conventions; return the text summary.
+
+    Each study is a resumable sweep folder ``out/NAME``; ``summary.txt`` comes last.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
     lines = ["actuopt default study: best gear ratios (hip/knee) and heights", ""]
-    with staged_output(out) as stage:
-        found = {}
+    found = {}
+    backend = make_backend(workers, scheduler)
+    try:
         for name, preset, overrides, hip, knee in studies:
             config = load_config(preset, overrides=overrides)
             config = config.model_copy(update={"name": name})
             hips, knees = (_grid(text, found, joint) if text else None
                            for text, joint in ((hip, "hip_ratio"), (knee, "knee_ratio")))
-            result = run_sweep(config, hips, knees, progress)
-            folder = stage / name
-            folder.mkdir()
-            write_sweep(result, folder, figures)
+            if monitor:
+                monitor.name = name
+            result = run_and_write_sweep(config, hips, knees, out / name, figures, progress,
+                                         backend=backend, timeout=timeout, force=force,
+                                         monitor=monitor)
             found[name] = result
             lines.append(f"{name:26s} {_best_text(result)}")
-        lines += ["", *_comparison(found)]
-        (stage / "summary.txt").write_text("\n".join(lines) + "\n")
+    finally:
+        backend.close()
+    lines += ["", *_comparison(found)]
+    with atomic_file(out / "summary.txt") as scratch:
+        scratch.write_text("\n".join(lines) + "\n")
     return "\n".join(lines)
 
 

@@ -232,6 +232,7 @@ def run_sweep(config: Config, hips, knees=None,
     backend = backend or LocalBackend(workers)
     if monitor:
         monitor.started(total=len(keys), stored=len(results), batches=len(todo),
+                        failed=sum(not r["success"] for r in results.values()),
                         backend=backend.description)
     tasks = [Task(_batch_id(rows), (config, hips[rows], knee_values)) for rows in todo]
     rows_of = {task.id: rows for task, rows in zip(tasks, todo)}
@@ -265,7 +266,10 @@ def run_sweep(config: Config, hips, knees=None,
     table = pd.DataFrame([_row(results[(i, j)]) for i in range(shape[0])
                           for j in range(shape[1])], columns=COLUMNS + ["success"])
     by_key = {_key(r["hip_ratio"], r["knee_ratio"]): r for r in results.values()}
-    return SweepResult(config, table, by_key, time.perf_counter() - started)
+    elapsed = time.perf_counter() - started
+    if monitor:
+        monitor.finished(table, elapsed)
+    return SweepResult(config, table, by_key, elapsed)
 
 
 def _batch_designs(finished: TaskDone, rows, hips, knee_values, stored, keys) -> dict:
