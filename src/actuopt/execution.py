@@ -185,9 +185,21 @@ class DaskBackend(Backend):
 
     def __init__(self, address: str, retries: int = RETRIES, connect_timeout: float = 10):
         from distributed import Client
+        from distributed.comm import parse_address
+        from distributed.comm.addressing import parse_host_port
+        from distributed.comm.registry import get_backend
 
         self.address = address
         self.retries = retries
+        # A malformed address is refused before a Client exists: a Client that fails
+        # to start hangs for seconds on its way out.
+        try:
+            scheme, location = parse_address(address)
+            get_backend(scheme)
+            if scheme != "inproc":
+                parse_host_port(location)
+        except ValueError as exc:
+            raise ActuoptError(f"malformed Dask scheduler address {address!r}: {exc}") from None
         try:
             self.client = Client(address, timeout=connect_timeout, set_as_default=False)
         except (OSError, TimeoutError, ValueError, TypeError) as exc:
@@ -209,7 +221,7 @@ class DaskBackend(Backend):
             return self.client.submit(_call_dask, func, task.args, key=key, pure=False)
 
         futures = {submit(task): task for task in tasks}
-        completed = as_completed(list(futures))
+        completed = as_completed(list(futures), loop=self.client.loop)
         for future in completed:
             task = futures.pop(future)
             try:

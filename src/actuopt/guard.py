@@ -10,6 +10,7 @@ import contextlib
 import math
 import signal
 import threading
+import time
 
 import numpy as np
 
@@ -34,9 +35,19 @@ def deadlines_available() -> bool:
 
 @contextlib.contextmanager
 def deadline(seconds: float | None):
-    """Raise :class:`DesignTimeout` in the body once ``seconds`` of wall time have passed."""
-    if not seconds or not deadlines_available():
+    """Raise :class:`DesignTimeout` in the body once ``seconds`` of wall time have passed.
+
+    Outside a main thread (a Dask worker runs tasks in threads) no alarm can interrupt
+    the body: a body that ends past its deadline raises then instead.
+    """
+    if not seconds:
         yield
+        return
+    if not deadlines_available():
+        started = time.monotonic()
+        yield
+        if time.monotonic() - started > seconds:
+            raise DesignTimeout(f"timeout after {seconds:g}s")
         return
 
     reason = f"timeout after {seconds:g}s"

@@ -273,19 +273,19 @@ def run_sweep(config: Config, hips, knees=None,
 
 
 def _batch_designs(finished: TaskDone, rows, hips, knee_values, stored, keys) -> dict:
-    """``{grid index: (result, raw, outcomes)}`` of a finished batch.
+    """``{grid index: (result, raw, outcomes)}`` of the new designs of a finished batch.
 
-    A failed task fails each of its designs with the task's reason; a design already in
-    the store (batch edges move when a store is extended by another grid) keeps its
-    stored solution, so that this run and the store agree.
+    A failed task fails each of its designs with the task's reason. Designs already in
+    the store (batch edges move when a store is extended by another grid) are left out:
+    they keep their stored solution, so that this run and the store agree.
     """
     designs = {}
     for i, row in enumerate(rows):
         for j, knee in enumerate(knee_values):
             index = (int(row), j)
             if keys[index] in stored:
-                designs[index] = stored[keys[index]]
-            elif finished.error is not None:
+                continue
+            if finished.error is not None:
                 designs[index] = (failed_result(hips[row], knee, finished.error), None, [])
             else:
                 res, raw, out = finished.value

@@ -1,0 +1,327 @@
+"""The sweep engine: store and resume, back ends, failures and timeouts, progress."""
+
+import fcntl
+import json
+import math
+import os
+import pty
+import signal
+import socket
+import sqlite3
+import struct
+import subprocess
+import sys
+import termios
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import psutil
+import pytest
+
+from actuopt.config import load_config
+from actuopt.execution import LocalBackend
+from actuopt.solve import DesignSolver
+from actuopt.store import STORE_NAME, SweepStore
+from actuopt.sweep import run_sweep
+
+ACTUOPT = [sys.executable, "-m", "actuopt.cli"]
+BIN = Path(sys.executable).parent
+# A coarse mesh: a design solves in a fraction of a second.
+FAST = ["sweep", "--preset", "seed-1dof", "--set", "task.intervals=20"]
+FAST_CONFIG = load_config("seed-1dof", overrides=["task.intervals=20"])
+
+
+def actuopt(*args, **kwargs):
+    return subprocess.run(ACTUOPT + list(args), capture_output=True, text=True,
+                          env={**os.environ, "MPLBACKEND": "Agg"}, **kwargs)
+
+
+def table_without_times(folder: Path) -> pd.DataFrame:
+    return pd.read_csv(folder / "results.csv").drop(columns=["solve_time_s"])
+
+
+def stored_count(folder: Path) -> int:
+    try:
+        with sqlite3.connect(f"file:{folder / STORE_NAME}?mode=ro", uri=True) as db:
+            return db.execute("SELECT COUNT(*) FROM designs").fetchone()[0]
+    except sqlite3.OperationalError:  # not created yet
+        return 0
+
+
+def log_events(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+# ---------------------------------------------------------------- store and resume
+
+def test_sigkill_mid_run_resumes_to_the_uninterrupted_table(tmp_path):
+    grid = ["--hip", "2:17.5:0.5", "--workers", "1", "--no-figures", "--quiet"]  # 32 designs
+    killed, whole = tmp_path / "killed", tmp_path / "whole"
+    proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(killed)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.monotonic() + 60
+    while stored_count(killed) == 0 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = stored_count(killed)
+    assert 0 < partial < 32, "the sweep should be killed part-way"
+    assert not (killed / "results.csv").exists()
+
+    log = tmp_path / "resume.jsonl"
+    resumed = actuopt(*FAST, *grid, "--out", str(killed), "--log", str(log))
+    assert resumed.returncode == 0, resumed.stderr
+    events = log_events(log)
+    assert events[0]["event"] == "resume" and events[0]["stored"] == partial
+    assert sum(e["event"] == "design" for e in events) == 32 - partial  # none solved twice
+    assert actuopt(*FAST, *grid, "--out", str(whole)).returncode == 0
+
+    table = table_without_times(killed)
+    assert len(table) == 32 and table["hip_ratio"].is_unique
+    assert stored_count(killed) == 32
+    pd.testing.assert_frame_equal(table, table_without_times(whole))
+
+
+def test_other_configuration_is_refused_unless_forced(tmp_path):
+    out = tmp_path / "sweep"
+    args = ["--hip", "8:9:1", "--no-figures", "--out", str(out), "--workers", "1"]
+    assert actuopt(*FAST, *args).returncode == 0
+    before = (out / "results.csv").read_text()
+
+    other = actuopt(*FAST, "--set", "leg.body_mass=0.5", *args)
+    assert other.returncode == 2
+    assert other.stderr.strip().splitlines() == [
+        f"actuopt: error: {out} holds a sweep of a different configuration "
+        f"(fingerprint {FAST_CONFIG.fingerprint()}); use --force to start afresh"]
+    assert (out / "results.csv").read_text() == before
+
+    forced = actuopt(*FAST, "--set", "leg.body_mass=0.5", *args, "--force")
+    assert forced.returncode == 0, forced.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["config"]["leg"]["body_mass"] == 0.5
+    assert stored_count(out) == 2
+
+
+def test_a_folder_that_is_not_a_sweep_is_refused(tmp_path):
+    (tmp_path / "notes.txt").write_text("mine")
+    proc = actuopt(*FAST, "--hip", "8", "--out", str(tmp_path))
+    assert proc.returncode == 2
+    assert "holds no sweep store; use --force" in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+def test_a_larger_grid_extends_the_store(tmp_path):
+    store = SweepStore.open_for(tmp_path, FAST_CONFIG)
+    first = run_sweep(FAST_CONFIG, [8.0, 9.0], workers=1, store=store)
+    calls = []
+    original = DesignSolver.attempts
+
+    def counted(self, hip, knee=None, warm=()):
+        calls.append(hip)
+        return original(self, hip, knee, warm)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(DesignSolver, "attempts", counted)
+        second = run_sweep(FAST_CONFIG, [8.0, 9.0, 10.0], workers=1, store=store)
+    assert store.count() == 3
+    store.close()
+    # The batch is solved again for continuation, but the stored designs keep their rows.
+    assert 10.0 in calls
+    assert list(second.table["height_m"][:2]) == list(first.table["height_m"])
+
+
+# ---------------------------------------------------------------- back ends
+
+def test_killed_worker_process_is_retried(tmp_path):
+    hips = np.arange(4.0, 14.0, 0.5)  # 20 designs, 3 batches
+    retries = []
+
+    class KillOnce:
+        """Kills a busy pool worker when the first design reports; records retries."""
+        killed = False
+
+        def started(self, **_):
+            pass
+
+        def design(self, batch, success):
+            if not self.killed:
+                workers = [p for p in psutil.Process().children()
+                           if "resource_tracker" not in " ".join(p.cmdline())]
+                workers[0].kill()
+                self.killed = True
+
+        def retry(self, batch, reason):
+            retries.append((batch, reason))
+
+        def batch(self, *_):
+            pass
+
+        def finished(self, *_):
+            pass
+
+    store = SweepStore.open_for(tmp_path, FAST_CONFIG)
+    sweep = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2), store=store,
+                      monitor=KillOnce())
+    assert retries and all(reason == "worker process died" for _, reason in retries)
+    assert store.count() == len(hips)
+    store.close()
+    alone = run_sweep(FAST_CONFIG, hips, workers=1)
+    assert sweep.table["success"].all()
+    assert list(sweep.table["height_m"]) == list(alone.table["height_m"])
+
+
+def _free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def dask_cluster(tmp_path_factory):
+    """A Dask scheduler and two single-threaded workers, separate processes on loopback."""
+    from distributed import Client
+
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    logs = tmp_path_factory.mktemp("dask")
+    commands = [[BIN / "dask", "scheduler", "--host", "127.0.0.1", "--port",
+                 address.rsplit(":", 1)[1], "--no-dashboard"]]
+    commands += [[BIN / "dask", "worker", address, "--nworkers", "1", "--nthreads", "1",
+                  "--host", "127.0.0.1", "--no-dashboard"]] * 2
+    procs = [subprocess.Popen(cmd, stdout=subprocess.DEVNULL,
+                              stderr=open(logs / f"{i}.log", "w"), start_new_session=True)
+             for i, cmd in enumerate(commands)]
+    try:
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=60)
+        yield address
+    finally:
+        for proc in reversed(procs):
+            os.killpg(proc.pid, signal.SIGTERM)
+        for proc in procs:
+            try:
+                proc.wait(15)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+
+
+def test_dask_cluster_gives_the_local_table(tmp_path, dask_cluster):
+    grid = ["--hip", "4:13:1", "--no-figures", "--quiet"]
+    log = tmp_path / "dask.jsonl"
+    on_dask = actuopt(*FAST, *grid, "--out", str(tmp_path / "dask"), "--scheduler",
+                      dask_cluster, "--log", str(log))
+    assert on_dask.returncode == 0, on_dask.stderr
+    local = actuopt(*FAST, *grid, "--out", str(tmp_path / "local"), "--workers", "2")
+    assert local.returncode == 0, local.stderr
+    # The same batches on the same solver: the same numbers, exactly.
+    pd.testing.assert_frame_equal(table_without_times(tmp_path / "dask"),
+                                  table_without_times(tmp_path / "local"))
+    events = log_events(log)
+    assert events[0]["backend"] == f"dask scheduler {dask_cluster}"
+    workers = {e["worker"] for e in events if e["event"] == "design"}
+    assert len(workers) == 2, "both Dask workers should have run a batch"
+
+
+@pytest.mark.parametrize("address, message", [
+    ("tcp://127.0.0.1:{port}", "cannot reach the Dask scheduler at"),
+    ("nonsense://nowhere", "malformed Dask scheduler address"),
+    ("127.0.0.1", "missing port number"),
+])
+def test_bad_scheduler_is_one_line_and_exit_2(tmp_path, address, message):
+    out = tmp_path / "out"
+    proc = actuopt(*FAST, "--hip", "8", "--out", str(out), "--scheduler",
+                   address.format(port=_free_port()))
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], proc.stderr
+    assert not out.exists()
+
+
+# ---------------------------------------------------------------- failures
+
+def test_raising_hanging_and_non_finite_designs_fail_with_their_reason(monkeypatch):
+    attempts, assess = DesignSolver.attempts, DesignSolver.assess
+
+    def broken_attempts(self, hip, knee=None, warm=()):
+        if hip == 6.0:
+            raise RuntimeError("injected failure\nsecond line")
+        if hip == 8.0:
+            time.sleep(30)
+        return attempts(self, hip, knee, warm)
+
+    def infinite_height(self, hip, knee, runs):
+        result, raw = assess(self, hip, knee, runs)
+        if hip == 10.0:
+            result["height_m"] = math.inf
+        return result, raw
+
+    monkeypatch.setattr(DesignSolver, "attempts", broken_attempts)
+    monkeypatch.setattr(DesignSolver, "assess", infinite_height)
+    started = time.monotonic()
+    table = run_sweep(FAST_CONFIG, [4.0, 6.0, 8.0, 10.0, 12.0], workers=1, timeout=1.0).table
+    assert time.monotonic() - started < 20, "the hanging design should be cut short"
+    status = dict(zip(table["hip_ratio"], table["status"]))
+    assert status[6.0] == "failed: RuntimeError: injected failure"
+    assert status[8.0] == "failed: timeout after 1s"
+    assert status[10.0] == "failed: non-finite height_m"
+    failed = table[table["hip_ratio"].isin([6.0, 8.0, 10.0])]
+    assert (~failed["success"]).all() and (failed["flags"] == "failed").all()
+    assert failed["height_m"].isna().all()
+    assert table[table["hip_ratio"].isin([4.0, 12.0])]["success"].all()
+
+
+def test_timeout_stops_a_running_ipopt_solve():
+    config = load_config("mini-cheetah-1dof")
+    started = time.monotonic()
+    untimed = run_sweep(config, [10.0], workers=1).table  # also builds the solver
+    full = time.monotonic() - started
+    started = time.monotonic()
+    timed = run_sweep(config, [10.0], workers=1, timeout=0.05).table
+    assert untimed["success"].all()
+    assert list(timed["status"]) == ["failed: timeout after 0.05s"]
+    assert time.monotonic() - started < full / 2
+
+
+# ---------------------------------------------------------------- progress and log
+
+def test_log_is_json_lines_and_no_bar_without_a_terminal(tmp_path):
+    log = tmp_path / "events.jsonl"
+    proc = actuopt(*FAST, "--hip", "8:9:1", "--out", str(tmp_path / "out"), "--no-figures",
+                   "--workers", "1", "--log", str(log))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    events = log_events(log)
+    assert [e["event"] for e in events] == ["start", "design", "design", "finish"]
+    design = events[1]
+    assert design["hip"] == 8.0 and design["knee"] is None and design["success"] is True
+    for key in ("height_m", "status", "solve_time_s", "worker", "batch", "time"):
+        assert key in design
+
+
+def _stderr_on_a_terminal(*args) -> str:
+    parent, child = pty.openpty()
+    fcntl.ioctl(child, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
+    proc = subprocess.Popen(ACTUOPT + list(args), stdout=subprocess.DEVNULL, stderr=child,
+                            env={**os.environ, "MPLBACKEND": "Agg"})
+    os.close(child)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(parent, 4096)
+        except OSError:  # the child closed the terminal
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    proc.wait()
+    os.close(parent)
+    return b"".join(chunks).decode(errors="replace")
+
+
+def test_progress_bar_on_a_terminal_unless_quiet(tmp_path):
+    args = [*FAST, "--hip", "8:9:1", "--no-figures", "--workers", "1"]
+    shown = _stderr_on_a_terminal(*args, "--out", str(tmp_path / "a"))
+    assert "2/2" in shown and "design/s" in shown and "failed=0" in shown
+    assert _stderr_on_a_terminal(*args, "--out", str(tmp_path / "b"), "--quiet") == ""
