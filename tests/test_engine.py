@@ -12,6 +12,7 @@ import struct
 import subprocess
 import sys
 import termios
+import threading
 import time
 from pathlib import Path
 
@@ -22,6 +23,7 @@ import pytest
 
 from actuopt.config import load_config
 from actuopt.execution import LocalBackend
+from actuopt.guard import DesignTimeout, deadline
 from actuopt.solve import DesignSolver
 from actuopt.store import STORE_NAME, SweepStore
 from actuopt.sweep import run_sweep
@@ -270,6 +272,34 @@ def test_raising_hanging_and_non_finite_designs_fail_with_their_reason(monkeypat
     assert (~failed["success"]).all() and (failed["flags"] == "failed").all()
     assert failed["height_m"].isna().all()
     assert table[table["hip_ratio"].isin([4.0, 12.0])]["success"].all()
+
+
+def test_deadline_leaves_no_alarm_behind():
+    handler = signal.getsignal(signal.SIGALRM)
+    with pytest.raises(DesignTimeout, match="timeout after 0.05s"):
+        with deadline(0.05):
+            time.sleep(5)
+    time.sleep(0.2)  # a repeating alarm left armed would interrupt this
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+    assert signal.getsignal(signal.SIGALRM) is handler
+    with deadline(5):
+        pass
+
+
+def test_deadline_in_a_thread_fails_an_overrunning_body_when_it_ends():
+    outcome = []
+
+    def body():
+        try:
+            with deadline(0.05):
+                time.sleep(0.2)
+        except DesignTimeout as exc:
+            outcome.append(str(exc))
+
+    thread = threading.Thread(target=body)
+    thread.start()
+    thread.join()
+    assert outcome == ["timeout after 0.05s"]
 
 
 def test_timeout_stops_a_running_ipopt_solve():

@@ -17,6 +17,7 @@ import multiprocessing
 import os
 import queue as queue_module
 import socket
+import threading
 import uuid
 from abc import ABC, abstractmethod
 from collections import Counter
@@ -176,8 +177,14 @@ def _drain(events, on_design):
 
 # ---------------------------------------------------------------- Dask
 
+# The solvers of a worker process are shared by its threads and are not thread-safe:
+# a Dask worker with several threads runs its batches one at a time.
+_solvers_in_use = threading.Lock()
+
+
 def _call_dask(func, args):
-    return func(*args, progress=None), worker_name()
+    with _solvers_in_use:
+        return func(*args, progress=None), worker_name()
 
 
 class DaskBackend(Backend):

@@ -43,14 +43,14 @@ def deadline(seconds: float | None):
     if not seconds:
         yield
         return
+    reason = f"timeout after {seconds:g}s"
     if not deadlines_available():
         started = time.monotonic()
         yield
         if time.monotonic() - started > seconds:
-            raise DesignTimeout(f"timeout after {seconds:g}s")
+            raise DesignTimeout(reason)
         return
 
-    reason = f"timeout after {seconds:g}s"
     expired = []
 
     def expire(signum, frame):
@@ -62,7 +62,10 @@ def deadline(seconds: float | None):
     try:
         yield
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
+        try:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+        except DesignTimeout:  # the alarm fired just before it was disarmed
+            signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
     if expired:
         raise DesignTimeout(reason)
