@@ -24,8 +24,10 @@ import pytest
 from actuopt.config import load_config
 from actuopt.execution import LocalBackend
 from actuopt.guard import DesignTimeout, deadline
+from actuopt.progress import SweepMonitor
 from actuopt.solve import DesignSolver
 from actuopt.store import STORE_NAME, SweepStore
+from actuopt.study import run_default_study
 from actuopt.sweep import run_sweep
 
 ACTUOPT = [sys.executable, "-m", "actuopt.cli"]
@@ -133,6 +135,21 @@ def test_a_larger_grid_extends_the_store(tmp_path):
     # The batch is solved again for continuation, but the stored designs keep their rows.
     assert 10.0 in calls
     assert list(second.table["height_m"][:2]) == list(first.table["height_m"])
+
+
+def test_default_study_resumes_its_sweeps(tmp_path):
+    studies = [("tiny", "seed-1dof", ["task.intervals=20"], "8:9:1", None)]
+    log = tmp_path / "run.jsonl"
+    for _ in range(2):
+        monitor = SweepMonitor(bar=False, log=log)
+        run_default_study(tmp_path / "run", figures=False, studies=studies, workers=1,
+                          monitor=monitor)
+        monitor.close()
+    events = [(e["event"], e.get("sweep")) for e in log_events(log)]
+    assert events == [("start", "tiny"), ("design", None), ("design", None),
+                      ("finish", "tiny"), ("resume", "tiny"), ("finish", "tiny")]
+    assert (tmp_path / "run" / "tiny" / "results.csv").exists()
+    assert (tmp_path / "run" / "summary.txt").exists()
 
 
 # ---------------------------------------------------------------- back ends

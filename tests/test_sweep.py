@@ -59,11 +59,13 @@ def test_checked_height_is_the_height_that_passed_its_check():
     assert best is None or best["checked_height_m"] == table["checked_height_m"].max()
 
 
-def test_parallel_blocks_equal_one_process():
-    config = load_config("mini-cheetah-1dof")
-    one = run_sweep(config, [8.0, 10.0, 12.0, 14.0], workers=1).table
-    two = run_sweep(config, [8.0, 10.0, 12.0, 14.0], workers=2).table
-    assert np.allclose(one["height_m"], two["height_m"], rtol=1e-4)
+def test_parallel_batches_equal_one_process():
+    # The batch split depends on the grid only: any number of workers, the same numbers.
+    config = load_config("seed-1dof", overrides=["task.intervals=20"])
+    hips = [6.0, 8.0, 10.0, 12.0]
+    one = run_sweep(config, hips, workers=1, batch_designs=2).table
+    two = run_sweep(config, hips, workers=2, batch_designs=2).table
+    assert list(one["height_m"]) == list(two["height_m"])
 
 
 def test_continuation_counts_its_starts():

@@ -118,36 +118,41 @@ class LocalBackend(Backend):
             futures = {pool.submit(_call_local, func, task.args, task.id): task
                        for task in pending.values()}
             try:
-                while futures:
-                    done, _ = wait(futures, timeout=_POLL_S, return_when=FIRST_COMPLETED)
-                    _drain(events, on_design)
-                    for future in done:
-                        task = futures.pop(future)
-                        yield self._outcome(future, task)
-                        del pending[task.id]
-            except BrokenProcessPool:
-                # Which worker died is not known: every unfinished task counts an attempt.
-                for task in list(futures.values()):
-                    attempts[task.id] += 1
-                    if attempts[task.id] > self.retries:
-                        del pending[task.id]
-                        yield TaskDone(task, error=f"worker process died "
-                                                   f"({attempts[task.id]} attempts)")
-                    elif on_retry:
-                        on_retry(task.id, "worker process died")
+                lost = yield from self._collect(futures, pending, events, on_design)
             finally:
                 pool.shutdown(wait=False, cancel_futures=True)
                 events.close()
+            # Which worker died is not known: every task it stopped counts an attempt.
+            for task in lost:
+                attempts[task.id] += 1
+                if attempts[task.id] > self.retries:
+                    del pending[task.id]
+                    yield TaskDone(task, error=f"worker process died "
+                                               f"({attempts[task.id]} attempts)")
+                elif on_retry:
+                    on_retry(task.id, "worker process died")
 
     @staticmethod
-    def _outcome(future, task) -> TaskDone:
-        try:
-            value, worker = future.result()
-        except BrokenProcessPool:
-            raise
-        except Exception as exc:  # the batch function itself failed
-            return TaskDone(task, error=one_line(exc))
-        return TaskDone(task, value, worker)
+    def _collect(futures, pending, events, on_design):
+        """Yield the pool's tasks as they complete; return those lost when it broke."""
+        lost = []
+        while futures and not lost:
+            done, _ = wait(futures, timeout=_POLL_S, return_when=FIRST_COMPLETED)
+            _drain(events, on_design)
+            for future in done:
+                task = futures.pop(future)
+                try:
+                    value, worker = future.result()
+                except BrokenProcessPool:
+                    lost.append(task)
+                    continue
+                except Exception as exc:  # the batch function itself failed
+                    outcome = TaskDone(task, error=one_line(exc))
+                else:
+                    outcome = TaskDone(task, value, worker)
+                del pending[task.id]
+                yield outcome
+        return lost + list(futures.values())
 
 
 def _run_here(func, tasks, on_design):
