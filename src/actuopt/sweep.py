@@ -144,10 +144,8 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
             with deadline(timeout and max(timeout - spent.get((i, j), 0.0), 1e-3)):
                 solve_at(i, j, direction)
             reason = nonfinite_reason(results[(i, j)])
-        except DesignTimeout as exc:
-            reason = str(exc)
-        except Exception as exc:
-            reason = one_line(exc)
+        except (DesignTimeout, Exception) as exc:
+            reason = _reason(exc)
         spent[(i, j)] = spent.get((i, j), 0.0) + time.perf_counter() - started
         if reason:
             results[(i, j)] = failed_result(hips[i], knee_values[j], reason, spent[(i, j)])
@@ -170,8 +168,13 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     mode, accuracy = config.solver.refine, config.solver.accuracy
     if mode in ("failed_checks", "all"):
         _refine(config, results, [k for k, r in results.items() if r["success"] and (
-            mode == "all" or not r["resim_error"] <= accuracy)])
+            mode == "all" or not r["resim_error"] <= accuracy)], timeout)
     return results, raws, outcomes
+
+
+def _reason(exc: BaseException) -> str:
+    """Why a design failed: the timeout, or the exception in one line."""
+    return str(exc) if isinstance(exc, DesignTimeout) else one_line(exc)
 
 
 def _height(solver, result, raw):
@@ -256,11 +259,12 @@ def run_sweep(config: Config, hips, knees=None,
                 progress(done, len(keys), result)
 
     if len(blocks) > 1 and config.solver.continuation:
-        _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values))
+        _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values), timeout)
     _cross_design_flags(config, results, shape)
     if config.solver.refine in ("anomalies", "failed_checks"):
         _refine(config, results, [k for k, r in results.items()
-                                  if "no_jump" in r["flags"] and "refined_height_m" not in r])
+                                  if "no_jump" in r["flags"] and "refined_height_m" not in r],
+                timeout)
     _diagnose(config, results, outcomes)
 
     table = pd.DataFrame([_row(results[(i, j)]) for i in range(shape[0])
@@ -299,8 +303,11 @@ def _check_ratios(values, joint):
             raise ConfigError(f"{joint} gear ratio must be positive, got {value}")
 
 
-def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
-    """Continuation across block edges: each edge row starts from the row next to it."""
+def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None):
+    """Continuation across block edges: each edge row starts from the row next to it.
+
+    A continuation start that raises or runs past ``timeout`` seconds is dropped.
+    """
     solver = DesignSolver(config)
     replaced = []
     for left, right in zip(blocks[:-1], blocks[1:]):
@@ -312,7 +319,11 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
                     continue
                 knee = None if config.leg.dof == 1 else result["knee_ratio"]
                 p = solver.task.parameters(result["hip_ratio"], knee)
-                attempt = solver.transcription.solve(p, raw.as_guess())
+                try:
+                    with deadline(timeout):
+                        attempt = solver.transcription.solve(p, raw.as_guess())
+                except (DesignTimeout, Exception):
+                    continue
                 height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
                 outcomes[(i, j)].append((attempt.start, attempt.success, height))
                 old = raws.get((i, j))
@@ -328,7 +339,8 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee):
                     result["starts"] = len(outcomes[(i, j)])
     if config.solver.refine in ("failed_checks", "all"):
         _refine(config, results, [k for k in replaced if config.solver.refine == "all"
-                                  or not results[k]["resim_error"] <= config.solver.accuracy])
+                                  or not results[k]["resim_error"] <= config.solver.accuracy],
+                timeout)
 
 
 def _row(result: JumpResult) -> dict:
@@ -387,15 +399,24 @@ def refinement_config(config: Config) -> Config:
     return config.model_copy(update={"task": task.model_copy(update=update)})
 
 
-def _refine(config: Config, results: dict, keys):
-    """Re-solve ``keys`` on the refined mesh; record the height and its check."""
+def _refine(config: Config, results: dict, keys, timeout=None):
+    """Re-solve ``keys`` on the refined mesh; record the height and its check.
+
+    A refinement that raises or runs past ``timeout`` seconds records no height.
+    """
     if not keys:
         return
     solver = DesignSolver(refinement_config(config))
     for key in keys:
         result = results[key]
         knee = None if math.isnan(result["knee_ratio"]) else result["knee_ratio"]
-        refined, _ = solver.solve(result["hip_ratio"], knee)
+        started = time.perf_counter()
+        try:
+            with deadline(timeout):
+                refined, _ = solver.solve(result["hip_ratio"], knee)
+        except (DesignTimeout, Exception) as exc:  # the coarse answer stands, unchecked
+            refined = failed_result(result["hip_ratio"], knee, _reason(exc),
+                                    time.perf_counter() - started)
         result["refined_height_m"] = refined["height_m"] if refined["success"] else math.nan
         result["refined_resim_error"] = refined["resim_error"] if refined["success"] else math.nan
         result["solve_time_s"] += refined["solve_time_s"]
