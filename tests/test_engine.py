@@ -134,6 +134,9 @@ def test_a_larger_grid_extends_the_store(tmp_path):
     store.close()
     # The batch is solved again for continuation, but the stored designs keep their rows.
     assert 10.0 in calls
+    with sqlite3.connect(tmp_path / STORE_NAME) as db:
+        batches = dict(db.execute("SELECT hip, batch FROM designs"))
+    assert batches == {8.0: "rows 0-1", 9.0: "rows 0-1", 10.0: "rows 0-2"}
     assert list(second.table["height_m"][:2]) == list(first.table["height_m"])
 
 
@@ -321,14 +324,15 @@ def test_deadline_in_a_thread_fails_an_overrunning_body_when_it_ends():
 
 def test_timeout_stops_a_running_ipopt_solve():
     config = load_config("mini-cheetah-1dof")
+    run_sweep(config, [10.0], workers=1)  # builds the solver: that part is not interruptible
     started = time.monotonic()
-    untimed = run_sweep(config, [10.0], workers=1).table  # also builds the solver
-    full = time.monotonic() - started
+    untimed = run_sweep(config, [10.0], workers=1).table
+    solving = time.monotonic() - started
     started = time.monotonic()
     timed = run_sweep(config, [10.0], workers=1, timeout=0.05).table
     assert untimed["success"].all()
     assert list(timed["status"]) == ["failed: timeout after 0.05s"]
-    assert time.monotonic() - started < full / 2
+    assert time.monotonic() - started < solving / 3
 
 
 # ---------------------------------------------------------------- progress and log

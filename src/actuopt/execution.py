@@ -68,6 +68,13 @@ class Backend(ABC):
         """What the log says about where the sweep runs."""
 
 
+def available_cores() -> int:
+    """The cores this process may run on (fewer than the machine's under a CPU limit)."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1
+
+
 def worker_name() -> str:
     return f"{socket.gethostname()}:{os.getpid()}"
 
@@ -96,7 +103,7 @@ class LocalBackend(Backend):
     """
 
     def __init__(self, workers: int | None = None, retries: int = RETRIES):
-        self.workers = max(1, workers or os.cpu_count() or 1)
+        self.workers = max(1, workers or available_cores())
         self.retries = retries
 
     @property

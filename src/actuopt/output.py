@@ -82,7 +82,9 @@ def replaced_folder(path: Path):
     The old folder is moved aside and deleted only once the new one is in place.
     """
     path = Path(path)
-    scratch = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    scratch = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    shutil.rmtree(scratch, ignore_errors=True)  # left by a crashed run of the same pid
+    scratch.mkdir()
     try:
         yield scratch
     except BaseException:
