@@ -15,6 +15,7 @@ import termios
 import threading
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -218,7 +219,7 @@ def dask_cluster(tmp_path_factory):
     try:
         with Client(address, timeout=30) as client:
             client.wait_for_workers(2, timeout=60)
-        yield address
+        yield SimpleNamespace(address=address, nannies=[proc.pid for proc in procs[1:]])
     finally:
         for proc in reversed(procs):
             os.killpg(proc.pid, signal.SIGTERM)
@@ -233,7 +234,7 @@ def test_dask_cluster_gives_the_local_table(tmp_path, dask_cluster):
     grid = ["--hip", "4:13:1", "--no-figures", "--quiet"]
     log = tmp_path / "dask.jsonl"
     on_dask = actuopt(*FAST, *grid, "--out", str(tmp_path / "dask"), "--scheduler",
-                      dask_cluster, "--log", str(log))
+                      dask_cluster.address, "--log", str(log))
     assert on_dask.returncode == 0, on_dask.stderr
     local = actuopt(*FAST, *grid, "--out", str(tmp_path / "local"), "--workers", "2")
     assert local.returncode == 0, local.stderr
@@ -241,9 +242,31 @@ def test_dask_cluster_gives_the_local_table(tmp_path, dask_cluster):
     pd.testing.assert_frame_equal(table_without_times(tmp_path / "dask"),
                                   table_without_times(tmp_path / "local"))
     events = log_events(log)
-    assert events[0]["backend"] == f"dask scheduler {dask_cluster}"
+    assert events[0]["backend"] == f"dask scheduler {dask_cluster.address}"
     workers = {e["worker"] for e in events if e["event"] == "design"}
     assert len(workers) == 2, "both Dask workers should have run a batch"
+
+
+def test_dask_worker_killed_mid_task_the_sweep_completes(tmp_path, dask_cluster):
+    grid = ["--hip", "2:17.5:0.5", "--no-figures", "--quiet"]  # 32 designs, 4 batches
+    out = tmp_path / "dask"
+    proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(out), "--scheduler",
+                                                     dask_cluster.address],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while stored_count(out) == 0 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    # Both workers are busy with the next batches: kill one's worker process (its
+    # nanny starts a new one).
+    victim = psutil.Process(dask_cluster.nannies[0]).children()[0]
+    victim.kill()
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 0, stderr
+    assert stored_count(out) == 32
+    local = actuopt(*FAST, *grid, "--out", str(tmp_path / "local"), "--workers", "1")
+    assert local.returncode == 0, local.stderr
+    pd.testing.assert_frame_equal(table_without_times(out),
+                                  table_without_times(tmp_path / "local"))
 
 
 @pytest.mark.parametrize("address, message", [

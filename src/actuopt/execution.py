@@ -108,7 +108,8 @@ class LocalBackend(Backend):
 
     @property
     def description(self) -> str:
-        return f"local, {self.workers} worker processes"
+        return "local, in this process" if self.workers == 1 else \
+            f"local, {self.workers} worker processes"
 
     def run(self, func, tasks, on_design=None, on_retry=None):
         if self.workers == 1:
