@@ -196,6 +196,22 @@ def test_killed_worker_process_is_retried(tmp_path):
     assert list(sweep.table["height_m"]) == list(alone.table["height_m"])
 
 
+def test_a_batch_that_kills_its_worker_fails_alone(monkeypatch):
+    hips = np.arange(4.0, 14.0, 0.5)  # 20 designs: rows 0-7, 8-15, 16-19
+    attempts = DesignSolver.attempts
+
+    def crash_at_9_5(self, hip, knee=None, warm=()):
+        if hip == 9.5:  # in rows 8-15; the forked workers inherit the patch
+            os._exit(3)
+        return attempts(self, hip, knee, warm)
+
+    monkeypatch.setattr(DesignSolver, "attempts", crash_at_9_5)
+    table = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2, retries=1)).table
+    crashed = table["hip_ratio"].between(8.0, 11.5)
+    assert (table[crashed]["status"] == "failed: worker process died (2 attempts)").all()
+    assert table[~crashed]["success"].all(), "the batches beside it should not be charged"
+
+
 def _free_port() -> int:
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))

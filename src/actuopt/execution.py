@@ -7,7 +7,8 @@ called as ``func(*task.args, progress=report)`` in a worker process, where
 (the local back end forwards these as they happen; Dask reports none, the driver
 counts a batch's designs when the batch completes).
 
-A task whose worker process dies is run again, up to ``retries`` more times; an
+A task whose worker process dies is run again, up to ``retries`` more times (tasks
+stopped only because the pool went down with it are run again without counting); an
 exception raised by the batch function itself ends that task with its reason.
 """
 
@@ -16,6 +17,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import queue as queue_module
+import signal
 import socket
 import threading
 import uuid
@@ -90,8 +92,10 @@ def _init_worker(events):
 
 
 def _call_local(func, args, task_id):
+    _events.put(("start", task_id, os.getpid()))
+
     def report(done, total, result):
-        _events.put((task_id, bool(result["success"])))
+        _events.put(("design", task_id, bool(result["success"])))
 
     return func(*args, progress=report), worker_name()
 
@@ -125,28 +129,34 @@ class LocalBackend(Backend):
                                        initializer=_init_worker, initargs=(events,))
             futures = {pool.submit(_call_local, func, task.args, task.id): task
                        for task in pending.values()}
+            runs_on = {}  # task id -> pid of the worker that started it
+            processes = {}
             try:
-                lost = yield from self._collect(futures, pending, events, on_design)
+                lost = yield from self._collect(futures, pending, events, runs_on, on_design)
+                if lost:
+                    processes = dict(getattr(pool, "_processes", None) or {})
+                    pool.shutdown(wait=True)  # reaps the workers: their exit codes are set
+                    _drain(events, runs_on, on_design)
             finally:
                 pool.shutdown(wait=False, cancel_futures=True)
                 events.close()
-            # Which worker died is not known: every task it stopped counts an attempt.
-            for task in lost:
+            for task in _culprits(lost, runs_on, processes):
                 attempts[task.id] += 1
                 if attempts[task.id] > self.retries:
                     del pending[task.id]
                     yield TaskDone(task, error=f"worker process died "
                                                f"({attempts[task.id]} attempts)")
-                elif on_retry:
+            for task in lost:
+                if on_retry and task.id in pending:
                     on_retry(task.id, "worker process died")
 
     @staticmethod
-    def _collect(futures, pending, events, on_design):
+    def _collect(futures, pending, events, runs_on, on_design):
         """Yield the pool's tasks as they complete; return those lost when it broke."""
         lost = []
         while futures and not lost:
             done, _ = wait(futures, timeout=_POLL_S, return_when=FIRST_COMPLETED)
-            _drain(events, on_design)
+            _drain(events, runs_on, on_design)
             for future in done:
                 task = futures.pop(future)
                 try:
@@ -178,14 +188,30 @@ def _run_here(func, tasks, on_design):
         yield TaskDone(task, value, worker_name())
 
 
-def _drain(events, on_design):
+def _drain(events, runs_on, on_design):
+    """Pass on the workers' events: which worker started a task, which design finished."""
     while True:
         try:
-            task_id, success = events.get_nowait()
+            kind, task_id, value = events.get_nowait()
         except (queue_module.Empty, OSError, ValueError):
             return
-        if on_design:
-            on_design(task_id, success)
+        if kind == "start":
+            runs_on[task_id] = value
+        elif on_design:
+            on_design(task_id, value)
+
+
+def _culprits(lost, runs_on, processes):
+    """The lost tasks that count an attempt: those whose own worker died.
+
+    When a worker dies the pool stops all the others with SIGTERM; a worker that ended
+    otherwise is the one that died. The pool's processes are a private attribute of
+    ProcessPoolExecutor: without them (or if no culprit is found) every lost task counts.
+    """
+    dead = {pid for pid, process in processes.items()
+            if process.exitcode not in (None, -signal.SIGTERM)}
+    culprits = [task for task in lost if runs_on.get(task.id) in dead]
+    return culprits or lost
 
 
 # ---------------------------------------------------------------- Dask
