@@ -196,7 +196,7 @@ def test_killed_worker_process_is_retried(tmp_path):
     assert list(sweep.table["height_m"]) == list(alone.table["height_m"])
 
 
-def test_a_batch_that_kills_its_worker_fails_alone(monkeypatch):
+def test_a_batch_that_kills_its_worker_fails_alone(tmp_path, monkeypatch):
     hips = np.arange(4.0, 14.0, 0.5)  # 20 designs: rows 0-7, 8-15, 16-19
     attempts = DesignSolver.attempts
 
@@ -206,10 +206,14 @@ def test_a_batch_that_kills_its_worker_fails_alone(monkeypatch):
         return attempts(self, hip, knee, warm)
 
     monkeypatch.setattr(DesignSolver, "attempts", crash_at_9_5)
-    table = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2, retries=1)).table
+    store = SweepStore.open_for(tmp_path, FAST_CONFIG)
+    table = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2, retries=1), store=store).table
     crashed = table["hip_ratio"].between(8.0, 11.5)
     assert (table[crashed]["status"] == "failed: worker process died (2 attempts)").all()
     assert table[~crashed]["success"].all(), "the batches beside it should not be charged"
+    # Lost to its worker, not failed by its own solve: not stored, tried again on resume.
+    assert store.count() == len(hips) - crashed.sum()
+    store.close()
 
 
 def _free_port() -> int:
@@ -283,6 +287,22 @@ def test_dask_worker_killed_mid_task_the_sweep_completes(tmp_path, dask_cluster)
     assert local.returncode == 0, local.stderr
     pd.testing.assert_frame_equal(table_without_times(out),
                                   table_without_times(tmp_path / "local"))
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--workers", "2", "--scheduler", "tcp://127.0.0.1:8786"],
+     "give --workers or --scheduler, not both"),
+    (["--timeout", "0"], "Invalid value for '--timeout'"),
+    (["--workers", "0"], "Invalid value for '--workers'"),
+    (["--log", "/nonexistent/dir/log.jsonl"], "cannot open the log file"),
+])
+def test_bad_engine_options_are_one_line_and_exit_2(tmp_path, args, message):
+    out = tmp_path / "out"
+    proc = actuopt(*FAST, "--hip", "8", "--out", str(out), *args)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], proc.stderr
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("address, message", [

@@ -246,7 +246,9 @@ def run_sweep(config: Config, hips, knees=None,
                                 on_retry=monitor.retry if monitor else None):
         rows = rows_of[finished.task.id]
         designs = _batch_designs(finished, rows, hips, knee_values, stored, keys)
-        if store:
+        # A design's own failure is a result and is stored; a batch lost with its worker
+        # (or failing as a whole) is not, so that a resumed sweep tries it again.
+        if store and finished.error is None:
             store.add_batch(finished.task.id, finished.worker, designs.values())
         for index, (result, raw, outcome) in designs.items():
             results[index], raws[index], outcomes[index] = result, raw, outcome
