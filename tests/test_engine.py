@@ -23,6 +23,7 @@ import psutil
 import pytest
 
 from actuopt.config import load_config
+from actuopt.errors import ActuoptError
 from actuopt.execution import LocalBackend
 from actuopt.guard import DesignTimeout, deadline
 from actuopt.progress import SweepMonitor
@@ -108,6 +109,15 @@ def test_other_configuration_is_refused_unless_forced(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["config"]["leg"]["body_mass"] == 0.5
     assert stored_count(out) == 2
+
+
+def test_a_damaged_store_is_refused_unless_forced(tmp_path):
+    (tmp_path / STORE_NAME).write_bytes(b"not a database" * 100)
+    with pytest.raises(ActuoptError, match="is not a sweep store .*use --force"):
+        SweepStore.open_for(tmp_path, FAST_CONFIG)
+    store = SweepStore.open_for(tmp_path, FAST_CONFIG, force=True)
+    assert store.count() == 0 and store.meta()["fingerprint"] == FAST_CONFIG.fingerprint()
+    store.close()
 
 
 def test_a_folder_that_is_not_a_sweep_is_refused(tmp_path):

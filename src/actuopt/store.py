@@ -51,9 +51,14 @@ class SweepStore:
         self.path = Path(folder) / STORE_NAME
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._db = sqlite3.connect(self.path, timeout=30, isolation_level=None)
-        self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute("PRAGMA synchronous=FULL")
-        self._db.executescript(_SCHEMA)
+        try:
+            self._db.execute("PRAGMA journal_mode=WAL")
+            self._db.execute("PRAGMA synchronous=FULL")
+            self._db.executescript(_SCHEMA)
+        except sqlite3.DatabaseError as exc:
+            self._db.close()
+            raise ActuoptError(f"{self.path} is not a sweep store ({exc}); "
+                               "use --force to start afresh") from None
 
     @classmethod
     def open_for(cls, folder: Path, config: Config, force: bool = False) -> "SweepStore":
@@ -61,15 +66,16 @@ class SweepStore:
 
         A store of a different configuration is refused: its designs would mix with ours.
         """
+        if force:  # whatever the file holds, even if it is not a store
+            remove_store(folder)
         store = cls(folder)
         stored = store.meta().get("fingerprint")
         fingerprint = config.fingerprint()
         if stored is not None and stored != fingerprint:
-            if not force:
-                store.close()
-                raise ActuoptError(f"{folder} holds a sweep of a different configuration "
-                                   f"(fingerprint {stored}); use --force to start afresh")
-        if force or stored != fingerprint:
+            store.close()
+            raise ActuoptError(f"{folder} holds a sweep of a different configuration "
+                               f"(fingerprint {stored}); use --force to start afresh")
+        if stored is None:
             store.reset(config)
         return store
 
@@ -141,6 +147,12 @@ class _Transaction:
 
     def __exit__(self, kind, value, traceback):
         self._db.execute("ROLLBACK" if kind else "COMMIT")
+
+
+def remove_store(folder: Path):
+    """Delete the store of ``folder`` with its write-ahead log."""
+    for suffix in ("", "-wal", "-shm"):
+        (Path(folder) / (STORE_NAME + suffix)).unlink(missing_ok=True)
 
 
 def _pack(value) -> bytes:
