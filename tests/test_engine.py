@@ -1,5 +1,6 @@
 """The sweep engine: store and resume, back ends, failures and timeouts, progress."""
 
+import contextlib
 import fcntl
 import json
 import math
@@ -63,7 +64,7 @@ def log_events(path: Path) -> list[dict]:
 # ---------------------------------------------------------------- store and resume
 
 def test_sigkill_mid_run_resumes_to_the_uninterrupted_table(tmp_path):
-    grid = ["--hip", "2:17.5:0.5", "--workers", "1", "--no-figures", "--quiet"]  # 32 designs
+    grid = ["--hip", "2:17.5:0.5", "--workers", "2", "--no-figures", "--quiet"]  # 32 designs
     killed, whole = tmp_path / "killed", tmp_path / "whole"
     proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(killed)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -71,8 +72,13 @@ def test_sigkill_mid_run_resumes_to_the_uninterrupted_table(tmp_path):
     deadline = time.monotonic() + 60
     while stored_count(killed) == 0 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGKILL)
+    workers = psutil.Process(proc.pid).children()
+    proc.kill()  # the driver only: its workers must not outlive it
     proc.wait()
+    _, alive = psutil.wait_procs(workers, timeout=5)
+    with contextlib.suppress(ProcessLookupError):  # clean up whatever survived
+        os.killpg(proc.pid, signal.SIGKILL)
+    assert len(workers) == 2 and not alive
     partial = stored_count(killed)
     assert 0 < partial < 32, "the sweep should be killed part-way"
     assert not (killed / "results.csv").exists()

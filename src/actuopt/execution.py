@@ -14,6 +14,7 @@ exception raised by the batch function itself ends that task with its reason.
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
 import queue as queue_module
@@ -34,6 +35,7 @@ from actuopt.guard import one_line
 
 RETRIES = 2
 _POLL_S = 0.2
+_PR_SET_PDEATHSIG = 1
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,20 @@ _events = None  # the worker's queue of design events, set by the pool initializ
 def _init_worker(events):
     global _events
     _events = events
+    _die_with_the_driver()
+
+
+def _die_with_the_driver():
+    """On Linux, have the kernel kill this worker when the driver dies.
+
+    A driver killed outright (SIGKILL, the OOM killer) cannot stop its workers, and
+    they would go on solving batches that nobody stores.
+    """
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):  # not Linux: orphans finish their batch and exit
+        pass
 
 
 def _call_local(func, args, task_id):
