@@ -283,6 +283,18 @@ def test_dask_cluster_gives_the_local_table(tmp_path, dask_cluster):
     assert len(workers) == 2, "both Dask workers should have run a batch"
 
 
+def test_dask_timeout_stops_running_solves(tmp_path, dask_cluster):
+    log = tmp_path / "dask.jsonl"
+    proc = actuopt("sweep", "--preset", "mini-cheetah-1dof", "--hip", "8:11:1", "--timeout",
+                   "0.05", "--no-figures", "--out", str(tmp_path / "out"), "--scheduler",
+                   dask_cluster.address, "--log", str(log))
+    assert proc.returncode == 0, proc.stderr
+    designs = [e for e in log_events(log) if e["event"] == "design"]
+    assert [e["status"] for e in designs] == ["failed: timeout after 0.05s"] * 4
+    # An uninterrupted design of this preset takes about a second.
+    assert min(e["solve_time_s"] for e in designs) < 0.3
+
+
 def test_dask_worker_killed_mid_task_the_sweep_completes(tmp_path, dask_cluster):
     grid = ["--hip", "2:17.5:0.5", "--no-figures", "--quiet"]  # 32 designs, 4 batches
     out = tmp_path / "dask"

@@ -17,10 +17,14 @@ from __future__ import annotations
 import ctypes
 import multiprocessing
 import os
+import pickle
 import queue as queue_module
 import signal
 import socket
+import subprocess
+import sys
 import threading
+import time
 import uuid
 from abc import ABC, abstractmethod
 from collections import Counter
@@ -232,14 +236,85 @@ def _culprits(lost, runs_on, processes):
 
 # ---------------------------------------------------------------- Dask
 
-# The solvers of a worker process are shared by its threads and are not thread-safe:
-# a Dask worker with several threads runs its batches one at a time.
-_solvers_in_use = threading.Lock()
+class _BatchProcess:
+    """A child process that runs batch functions in its main thread, one at a time.
+
+    A Dask worker runs tasks in threads, where no alarm can stop a running solve, and
+    its processes are daemons, which multiprocessing forbids to have children: so the
+    child is a plain subprocess, fed pickles through a pair of pipes. It lives as long
+    as its Dask worker process and keeps its solvers from batch to batch.
+    """
+
+    def __init__(self):
+        to_child_r, to_child_w = os.pipe()
+        from_child_r, from_child_w = os.pipe()
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", "import sys; from actuopt.execution import _serve_batches; "
+             "_serve_batches(int(sys.argv[1]), int(sys.argv[2]))",
+             str(to_child_r), str(from_child_w)],
+            pass_fds=(to_child_r, from_child_w), stdin=subprocess.DEVNULL)
+        os.close(to_child_r)
+        os.close(from_child_w)
+        self._requests = os.fdopen(to_child_w, "wb")
+        self._replies = os.fdopen(from_child_r, "rb")
+
+    def call(self, func, args):
+        try:
+            pickle.dump((func, args), self._requests)
+            self._requests.flush()
+            ok, value = pickle.load(self._replies)
+        except (EOFError, OSError, pickle.UnpicklingError):
+            self.process.wait()
+            raise BrokenProcessPool(f"batch process died (exit code "
+                                    f"{self.process.returncode})") from None
+        if not ok:
+            raise value
+        return value
+
+
+def _serve_batches(requests_fd: int, replies_fd: int):
+    """The child's loop: run each batch function it is sent, send back its outcome."""
+    threading.Thread(target=_exit_when_orphaned, args=(os.getppid(),), daemon=True).start()
+    with os.fdopen(requests_fd, "rb") as requests, os.fdopen(replies_fd, "wb") as replies:
+        while True:
+            try:
+                func, args = pickle.load(requests)
+            except EOFError:  # the Dask worker has gone
+                return
+            try:
+                reply = (True, (func(*args, progress=None), worker_name()))
+            except Exception as exc:
+                reply = (False, exc)
+            pickle.dump(reply, replies)
+            replies.flush()
+
+
+def _exit_when_orphaned(parent: int):
+    """End the batch process soon after its Dask worker process is gone, even mid-batch.
+
+    (Not PR_SET_PDEATHSIG: that follows the thread that started the child, and Dask's
+    threads may end before their process does.)
+    """
+    while os.getppid() == parent:
+        time.sleep(1)
+    os._exit(1)
+
+
+# The batch process of this Dask worker process; its threads take turns with it.
+_batch_process = None
+_batch_process_in_use = threading.Lock()
 
 
 def _call_dask(func, args):
-    with _solvers_in_use:
-        return func(*args, progress=None), worker_name()
+    global _batch_process
+    with _batch_process_in_use:
+        if _batch_process is None:
+            _batch_process = _BatchProcess()
+        try:
+            return _batch_process.call(func, args)
+        except BrokenProcessPool:
+            _batch_process = None  # a new one for the next batch
+            raise
 
 
 class DaskBackend(Backend):
