@@ -295,6 +295,27 @@ def test_dask_timeout_stops_running_solves(tmp_path, dask_cluster):
     assert min(e["solve_time_s"] for e in designs) < 0.3
 
 
+def test_dask_batch_process_killed_mid_task_is_retried(tmp_path, dask_cluster):
+    grid = ["--hip", "2:17.5:0.5", "--no-figures", "--quiet"]  # 32 designs, 4 batches
+    out, log = tmp_path / "dask", tmp_path / "dask.jsonl"
+    proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(out), "--scheduler",
+                                                     dask_cluster.address, "--log", str(log)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while stored_count(out) == 0 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    batch_processes = [p for nanny in dask_cluster.nannies
+                       for p in psutil.Process(nanny).children(recursive=True)
+                       if "_serve_batches" in " ".join(p.cmdline())]
+    batch_processes[0].kill()
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 0, stderr
+    retries = [e for e in log_events(log) if e["event"] == "retry"]
+    assert len(retries) == 1 and "batch process died" in retries[0]["reason"]
+    assert stored_count(out) == 32
+    assert not pd.read_csv(out / "results.csv")["status"].str.startswith("failed").any()
+
+
 def test_dask_worker_killed_mid_task_the_sweep_completes(tmp_path, dask_cluster):
     grid = ["--hip", "2:17.5:0.5", "--no-figures", "--quiet"]  # 32 designs, 4 batches
     out = tmp_path / "dask"
