@@ -138,14 +138,14 @@ def test_a_larger_grid_extends_the_store(tmp_path):
     store = SweepStore.open_for(tmp_path, FAST_CONFIG)
     first = run_sweep(FAST_CONFIG, [8.0, 9.0], workers=1, store=store)
     calls = []
-    original = DesignSolver.attempts
+    original = DesignSolver.assess
 
-    def counted(self, hip, knee=None, warm=()):
+    def counted(self, hip, knee, runs):
         calls.append(hip)
-        return original(self, hip, knee, warm)
+        return original(self, hip, knee, runs)
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(DesignSolver, "attempts", counted)
+        patch.setattr(DesignSolver, "assess", counted)
         second = run_sweep(FAST_CONFIG, [8.0, 9.0, 10.0], workers=1, store=store)
     assert store.count() == 3
     store.close()
@@ -214,14 +214,14 @@ def test_killed_worker_process_is_retried(tmp_path):
 
 def test_a_batch_that_kills_its_worker_fails_alone(tmp_path, monkeypatch):
     hips = np.arange(4.0, 14.0, 0.5)  # 20 designs: rows 0-7, 8-15, 16-19
-    attempts = DesignSolver.attempts
+    assess = DesignSolver.assess
 
-    def crash_at_9_5(self, hip, knee=None, warm=()):
+    def crash_at_9_5(self, hip, knee, runs):
         if hip == 9.5:  # in rows 8-15; the forked workers inherit the patch
             os._exit(3)
-        return attempts(self, hip, knee, warm)
+        return assess(self, hip, knee, runs)
 
-    monkeypatch.setattr(DesignSolver, "attempts", crash_at_9_5)
+    monkeypatch.setattr(DesignSolver, "assess", crash_at_9_5)
     store = SweepStore.open_for(tmp_path, FAST_CONFIG)
     table = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2, retries=1), store=store).table
     crashed = table["hip_ratio"].between(8.0, 11.5)
@@ -372,23 +372,19 @@ def test_bad_scheduler_is_one_line_and_exit_2(tmp_path, address, message):
 # ---------------------------------------------------------------- failures
 
 def test_raising_hanging_and_non_finite_designs_fail_with_their_reason(monkeypatch):
-    attempts, assess = DesignSolver.attempts, DesignSolver.assess
+    assess = DesignSolver.assess
 
-    def broken_attempts(self, hip, knee=None, warm=()):
+    def broken_assess(self, hip, knee, runs):
         if hip == 6.0:
             raise RuntimeError("injected failure\nsecond line")
         if hip == 8.0:
             time.sleep(30)
-        return attempts(self, hip, knee, warm)
-
-    def infinite_height(self, hip, knee, runs):
         result, raw = assess(self, hip, knee, runs)
         if hip == 10.0:
             result["height_m"] = math.inf
         return result, raw
 
-    monkeypatch.setattr(DesignSolver, "attempts", broken_attempts)
-    monkeypatch.setattr(DesignSolver, "assess", infinite_height)
+    monkeypatch.setattr(DesignSolver, "assess", broken_assess)
     started = time.monotonic()
     table = run_sweep(FAST_CONFIG, [4.0, 6.0, 8.0, 10.0, 12.0], workers=1, timeout=1.0).table
     assert time.monotonic() - started < 20, "the hanging design should be cut short"

@@ -151,6 +151,11 @@ class SolverConfig(_Section):
     # Warm starts (continuation) reuse the neighbour's multipliers and begin with a small
     # barrier parameter; a failed warm start is retried cold.
     warm_start: bool = True
+    # Ipopt's initial barrier parameter in a warm start. Small is fast where the optimum
+    # moves little between neighbours (the seed: 10 iterations at 1e-5, 33 at 1e-2, the
+    # same optima); a multimodal problem needs a larger one not to be held in a poor
+    # basin near the neighbour's active set (see the mini-cheetah-2dof preset).
+    warm_start_barrier: Annotated[float, Field(gt=0, le=1)] = 1e-5
 
     @model_validator(mode="after")
     def _some_start(self):

@@ -168,8 +168,9 @@ class Transcription(ABC):
         """Two Ipopt instances over the same functions: cold starts, and warm starts.
 
         A warm start (a neighbour's solution and multipliers) begins near the optimum,
-        so it starts with a small barrier parameter and barely pushes the point off its
-        active bounds; a cold start needs Ipopt's default path.
+        so it starts with a small barrier parameter (``solver.warm_start_barrier``) and
+        barely pushes the point off its active bounds; a cold start takes Ipopt's
+        default path.
         """
         opti = self.opti
         nlp = {"x": opti.x, "p": opti.p, "f": opti.f, "g": opti.g}
@@ -179,7 +180,7 @@ class Transcription(ABC):
         # the 2DoF leg and bought nothing measurable per iteration, so it is not used.
         plugin = {"expand": True, "print_time": False, "error_on_fail": False}
         ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol}
-        warm = dict(ipopt, warm_start_init_point="yes", mu_init=1e-5,
+        warm = dict(ipopt, warm_start_init_point="yes", mu_init=options.warm_start_barrier,
                     warm_start_bound_push=1e-7, warm_start_slack_bound_push=1e-7,
                     warm_start_mult_bound_push=1e-7)
         self._cold = ca.nlpsol("cold", "ipopt", nlp, dict(plugin, ipopt=ipopt))
