@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import actuopt
+from actuopt.solve import DesignSolver
 from actuopt.config import load_config
 
 
@@ -42,23 +43,29 @@ def test_seed_1dof_sweep_peak(overrides, best_ratio, height):
 
 
 @pytest.mark.slow
-def test_seed_1dof_drop_is_a_discretization_effect():
-    """The paper's drop past g ~ 31 is in its Euler discretization, not the physics.
+def test_seed_1dof_drop_is_a_local_optimum_then_the_discretization():
+    """The paper's drop at g = 31.5: a local optimum of its discrete problem.
 
-    Under the paper's transcription the height halves between 31 and 31.5; solving the
-    same continuous problem accurately (Hermite-Simpson, checked by re-simulation)
-    gives a smooth curve through the same ratios.
+    Solved from the paper's all-zero guess, the height halves between 31 and 31.5 (as
+    in the paper); continuation in 0.5 steps finds a far better solution of the same
+    discrete problem at 31.5. The same continuous problem solved accurately
+    (Hermite-Simpson, checked by re-simulation) falls smoothly through these ratios.
     """
     seed = load_config("seed-1dof")
-    coarse = actuopt.sweep(seed, "30.5:32:0.5").set_index("hip_ratio")["height_m"]
-    assert coarse[31.5] < 0.6 * coarse[31.0]
+    heights = actuopt.sweep(seed, "30.5:32:0.5").set_index("hip_ratio")["height_m"]
+    assert heights[31.5] > 0.85 * heights[31.0]
+    solver = DesignSolver(seed)
+    p = solver.task.parameters(31.5)
+    (zero,) = solver.attempts(31.5, kinds=("zero",))
+    assert zero.success
+    assert solver.task.height(zero.states[:, -1], p) < 0.6 * heights[31.0]
     accurate = load_config("seed-1dof", overrides=[
         'task.transcription="hermite_simpson"', "task.intervals=100"])
     fine = actuopt.sweep(accurate, "30.5:32:0.5").set_index("hip_ratio")
     assert (fine["resim_error"] < 0.01).all()
-    heights = fine["height_m"]
-    assert heights[31.5] > 0.85 * heights[31.0]
-    assert heights[31.0] == pytest.approx(0.1144, rel=0.01)
+    smooth = fine["height_m"]
+    assert smooth[32.0] > 0.85 * smooth[31.5]
+    assert smooth[31.0] == pytest.approx(0.1144, rel=0.01)
 
 
 @pytest.mark.slow
