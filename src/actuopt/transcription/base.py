@@ -148,9 +148,6 @@ class Transcription(ABC):
         slack = ca.Function("state", [xs, ps], [self.task.state_slacks(xs, ps)])
         self.opti.subject_to(ca.vec(slack.map(x.shape[1])(x, self.p)) >= 0)
 
-    def force_at_columns(self, x, u):
-        return self.task.model.ground_force.map(x.shape[1])(x, u, self.model_p)
-
     # ------------------------------------------------------------ solving
     def decision_variables(self) -> list:
         """The program's variables in declaration order (subclasses may add their own)."""
@@ -175,9 +172,11 @@ class Transcription(ABC):
         opti = self.opti
         nlp = {"x": opti.x, "p": opti.p, "f": opti.f, "g": opti.g}
         options = self.task.config.solver
-        # expand: evaluate in CasADi's scalar (SX) virtual machine, several times faster
-        # than the matrix graph. Compiling it to C (jit) took 127 s per configuration on
-        # the 2DoF leg and bought nothing measurable per iteration, so it is not used.
+        # expand: evaluate in CasADi's scalar (SX) virtual machine; the Lagrangian Hessian
+        # of the seed 2DoF program takes 3.9 ms this way, 30 ms as the matrix (MX) graph.
+        # Compiling the graph to C (jit) was measured and not kept: on the seed 2DoF it
+        # cut a warm solve from 126 to 88 ms for 8 s of gcc per configuration and
+        # process; on the Hermite-Simpson 2DoF it took 127 s and gained nothing.
         plugin = {"expand": True, "print_time": False, "error_on_fail": False}
         ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol}
         warm = dict(ipopt, warm_start_init_point="yes", mu_init=options.warm_start_barrier,
