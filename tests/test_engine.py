@@ -427,15 +427,17 @@ def test_deadline_in_a_thread_fails_an_overrunning_body_when_it_ends():
 
 
 def test_timeout_stops_a_running_ipopt_solve():
-    config = load_config("mini-cheetah-1dof")
-    run_sweep(config, [10.0], workers=1)  # builds the solver: that part is not interruptible
+    # A 2DoF design from two cold starts: seconds of Ipopt, against the sweep's own
+    # overhead of a few tens of milliseconds.
+    config = load_config("mini-cheetah-2dof", overrides=['solver.refine="none"'])
+    run_sweep(config, [9.0], [9.0], workers=1)  # builds the solver: not interruptible
     started = time.monotonic()
-    untimed = run_sweep(config, [10.0], workers=1).table
+    untimed = run_sweep(config, [9.0], [9.0], workers=1).table
     solving = time.monotonic() - started
     started = time.monotonic()
-    timed = run_sweep(config, [10.0], workers=1, timeout=0.05).table
+    timed = run_sweep(config, [9.0], [9.0], workers=1, timeout=0.2).table
     assert untimed["success"].all()
-    assert list(timed["status"]) == ["failed: timeout after 0.05s"]
+    assert list(timed["status"]) == ["failed: timeout after 0.2s"]
     assert time.monotonic() - started < solving / 3
 
 
