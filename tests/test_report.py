@@ -159,6 +159,9 @@ def run_folder(sweep_1d, tmp_path_factory):
     table["height_m"] = [0.50, 0.58, 0.55]  # ratios 8, 10, 12
     table["checked_height_m"] = table["height_m"]
     table.to_csv(physical / "results.csv", index=False)
+    summary = json.loads((physical / "summary.json").read_text())
+    summary["config"]["leg"]["convention"] = "physical"  # ranked by its checked heights
+    (physical / "summary.json").write_text(json.dumps(summary))
     (folder / "summary.txt").write_text("actuopt default study\n")
     return folder
 
@@ -301,3 +304,17 @@ def test_run_report_in_chromium(browser, run_folder):
     assert "moves from 12 (seed-1dof) to 10" in page.page.inner_text("main")
     assert page.page.locator("a[href='seed-1dof/report.html']").count() == 1
     assert page.errors == []
+
+
+def test_seed_formulation_is_ranked_by_the_optimizer_as_in_the_paper(sweep_1d, tmp_path):
+    folder, _ = sweep_1d
+    copy = tmp_path / "seed"
+    shutil.copytree(folder, copy)
+    table = pd.read_csv(copy / "results.csv")
+    table["checked_height_m"] = [np.nan, 0.1, np.nan]  # one (weak) design passed
+    table.to_csv(copy / "results.csv", index=False)
+    assert read_sweep_folder(copy).ranking_column == "height_m"
+    summary = json.loads((copy / "summary.json").read_text())
+    summary["config"]["leg"]["convention"] = "physical"
+    (copy / "summary.json").write_text(json.dumps(summary))
+    assert read_sweep_folder(copy).ranking_column == "checked_height_m"

@@ -44,9 +44,17 @@ class SweepFolder:
 
     @property
     def ranking_column(self) -> str:
-        """Checked heights when any design passed its check, else the optimizer's."""
-        checked = self.table["checked_height_m"].notna().any()
-        return "checked_height_m" if checked else "height_m"
+        """Checked heights when any design passed its check, else the optimizer's.
+
+        The paper's own formulation (``seed`` convention) is ranked as the paper ranks
+        it, by the optimizer's heights, unless every solved design passed: its Euler step
+        fails the check by construction, and the few designs that pass (weak ones, at
+        high ratios) are no answer.
+        """
+        passed = self.table["checked_height_m"].notna()
+        if self.config.leg.convention == "seed" and (passed != self.table["success"]).any():
+            return "height_m"
+        return "checked_height_m" if passed.any() else "height_m"
 
 
 def read_sweep_folder(folder: Path) -> SweepFolder:
