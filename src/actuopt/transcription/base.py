@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -22,7 +22,6 @@ class Guess:
     name: str
     multipliers: np.ndarray | None = None  # constraint multipliers, for warm starts
     extra: dict = field(default_factory=dict)  # values of transcription-specific variables
-    parameters: np.ndarray | None = None  # the design's parameters (to complete a guess)
 
 
 @dataclass
@@ -157,7 +156,7 @@ class Transcription(ABC):
         """Transcription-specific variables kept in a solution (for exact warm starts)."""
         return {}
 
-    def initial_values(self, guess: Guess) -> list:
+    def initial_values(self, guess: Guess, parameters: np.ndarray) -> list:
         """Initial values for :meth:`decision_variables` from a guess on the node grid."""
         return [guess.states, guess.controls] + ([guess.stance_time] if self.task.free_time else [])
 
@@ -201,9 +200,7 @@ class Transcription(ABC):
         """
         p = np.asarray(parameters, float)
         lbg, ubg = (np.asarray(b).ravel() for b in self._bounds(p))
-        if guess.parameters is None:
-            guess = replace(guess, parameters=np.asarray(parameters, float))
-        x0 = np.asarray(self._pack(*self.initial_values(guess))).ravel()
+        x0 = np.asarray(self._pack(*self.initial_values(guess, p))).ravel()
         started = time.perf_counter()
         warm = guess.multipliers is not None and self._warm is not self._cold
         attempts = [(self._warm, guess.multipliers)] if warm else []

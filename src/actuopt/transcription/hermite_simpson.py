@@ -37,7 +37,9 @@ class HermiteSimpson(Transcription):
         self.midpoints = self.opti.variable(x.shape[0], self.intervals)
         x_mid = self.midpoints
         interpolant = 0.5 * (x[:, :-1] + x[:, 1:]) + h / 8 * (slope[:, :-1] - slope[:, 1:])
-        self._consistent_midpoints = interpolant
+        # The midpoints of a guess that gives only the nodes.
+        inputs = [x, u, self.p] + ([self.stance_time] if self.task.free_time else [])
+        self._midpoints_of = ca.Function("midpoints", inputs, [interpolant])
         self.opti.subject_to(ca.vec(x_mid - interpolant) == 0)
         slope_mid, force_mid = self.stance_dynamics(x_mid, u_mid)
         defect = x[:, 1:] - x[:, :-1] - h / 6 * (slope[:, :-1] + 4 * slope_mid + slope[:, 1:])
@@ -54,19 +56,13 @@ class HermiteSimpson(Transcription):
     def decision_variables(self):
         return super().decision_variables() + [self.midpoints]
 
-    def initial_values(self, guess):
-        values = super().initial_values(guess)
+    def initial_values(self, guess, parameters):
         midpoints = guess.extra.get("midpoints")
         if midpoints is None:  # the Hermite midpoints of the guessed nodes
-            if not hasattr(self, "_midpoints_of"):
-                inputs = [self.states, self.controls, self.p]
-                inputs += [self.stance_time] if self.task.free_time else []
-                self._midpoints_of = ca.Function("midpoints", inputs,
-                                                 [self._consistent_midpoints])
-            args = [guess.states, guess.controls, guess.parameters]
+            args = [guess.states, guess.controls, parameters]
             args += [guess.stance_time] if self.task.free_time else []
             midpoints = np.asarray(self._midpoints_of(*args))
-        return values + [midpoints]
+        return super().initial_values(guess, parameters) + [midpoints]
 
     def extra_outputs(self):
         return {"midpoints": self.midpoints}
