@@ -40,3 +40,50 @@ def test_result_is_an_optimize_result_with_samples():
     assert isinstance(result, OptimizeResult)
     mid = result.t[-1] / 2
     assert result.sample("angles", [mid]).shape == (1, 1)
+
+
+def test_torque_rate_integral_is_the_squared_relative_torque_rate_over_time():
+    import casadi as ca
+    import numpy as np
+
+    from actuopt.solve import transcription_for
+
+    config = load_config("mini-cheetah-2dof", overrides=["task.intervals=4"])
+    tr = transcription_for(config)
+    task = JumpTask(config)
+    p = task.parameters(6.0, 8.0)
+    integral = ca.Function("rate", [tr.controls, tr.stance_time, tr.p],
+                           [tr.torque_rate_integral()])
+    controls = np.array([[0.0, 3.0, 3.0, -1.0, 2.0], [1.0, 1.0, 0.0, 0.0, 5.0]])
+    stance = 0.4
+    steps = np.diff(tr.node_fractions()) * stance
+    peak = np.array([[6.0], [8.0]]) * config.motor.motor().saturation_torque
+    expected = np.sum((np.diff(controls, axis=1) / peak) ** 2 / steps)
+    assert float(integral(controls, stance, p)) == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_torque_smoothing_makes_the_folded_crouch_checkable():
+    """Hip 9, knee 4.5: the leg folds flat onto the thigh's 0 deg stop. Unpriced, the
+    optimizer holds it there by switching the hip torque between its limits at every
+    node, which no mesh of this size resolves: re-simulated, the jump is half as high.
+    A small price on the torque rate removes the chatter at a cost of under 1% of
+    height, and the solution passes the check."""
+    plain = load_config("mini-cheetah-2dof", overrides=["task.torque_smoothing=0"])
+    smooth = load_config("mini-cheetah-2dof", overrides=["task.torque_smoothing=1e-5"])
+    chattering = actuopt.solve(plain, 9.0, 4.5)
+    smoothed = actuopt.solve(smooth, 9.0, 4.5)
+    assert chattering.resim_error > 0.1
+    assert smoothed.resim_error < 0.01
+    assert smoothed.height_m == pytest.approx(chattering.height_m, rel=0.01)
+    assert smoothed.height_m < chattering.height_m  # the price costs a little height
+
+
+def test_hip_clearance_keeps_the_body_off_the_ground():
+    overrides = ["task.intervals=20", 'solver.starts=["countermovement"]']
+    free = actuopt.solve(load_config("mini-cheetah-2dof", overrides=overrides), 6.0, 6.0)
+    kept = actuopt.solve(load_config("mini-cheetah-2dof", overrides=overrides + [
+        "leg.hip_clearance=0.15"]), 6.0, 6.0)
+    assert free.success and kept.success
+    assert free.hip_height.min() < 0.14  # the unconstrained crouch goes lower
+    assert kept.hip_height.min() >= 0.15 - 1e-6

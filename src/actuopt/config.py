@@ -82,6 +82,8 @@ class LegConfig(_Section):
     initial_shank_angle_deg: float | None = None
     thigh_angle_limits_deg: tuple[float, float] = (0.0, 90.0)
     shank_angle_limits_deg: tuple[float, float] = (90.0, 270.0)
+    # Lowest hip height [m]: how far the body reaches below the hip axis (0: a point body).
+    hip_clearance: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -122,6 +124,9 @@ class TaskConfig(_Section):
     # offers spurious optima that stretch the stance to move the push onto the finest
     # intervals. At an interior optimum the price costs height only to second order.
     time_penalty: NonNegative = 0.05
+    # Price on the integral of the squared torque rate (m*s; torques relative to their
+    # saturation torque). 0 is the plain problem.
+    torque_smoothing: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _times(self):

@@ -26,7 +26,8 @@ TASK_PARAMETERS = (
     PARAMETERS
     + MOTOR_PARAMETERS
     + ("thigh_min", "thigh_max", "shank_min", "shank_max", "start_thigh", "start_shank",
-       "stance_time", "min_stance_time", "max_stance_time", "time_penalty")
+       "hip_clearance", "stance_time", "min_stance_time", "max_stance_time", "time_penalty",
+       "torque_smoothing")
 )
 
 
@@ -102,10 +103,12 @@ class JumpTask:
             "shank_min": shank_lo, "shank_max": shank_hi,
             "start_thigh": np.radians(leg.initial_thigh_angle_deg),
             "start_shank": start_shank,
+            "hip_clearance": leg.hip_clearance,
             "stance_time": task.max_stance_time if self.free_time else task.stance_time,
             "min_stance_time": task.min_stance_time,
             "max_stance_time": task.max_stance_time,
             "time_penalty": task.time_penalty if self.free_time else 0.0,
+            "torque_smoothing": task.torque_smoothing,
         }
         return np.array([float(values[k]) for k in TASK_PARAMETERS])
 
@@ -146,14 +149,15 @@ class JumpTask:
         return ca.vertcat(*slacks)
 
     def state_slacks(self, x, p):
-        """Joint limits, knee and hip above the ground, optional no-countermovement."""
+        """Joint limits, knee above the ground, hip at least ``hip_clearance`` above it
+        (the body's underside), optional no-countermovement."""
         par = self.unpack(p)
         angles = x[: self.dof]
         knee_hip = self.model.heights(angles, self.model_parameters(p))
         slacks = [angles[0] - par["thigh_min"], par["thigh_max"] - angles[0]]
         if self.dof == 2:
             slacks += [angles[1] - par["shank_min"], par["shank_max"] - angles[1]]
-        slacks += [knee_hip[0], knee_hip[1]]
+        slacks += [knee_hip[0], knee_hip[1] - par["hip_clearance"]]
         if self.config.task.countermovement is False:
             start_hip = self.model.heights(self.start_state(p)[: self.dof],
                                            self.model_parameters(p))[1]

@@ -86,6 +86,7 @@ class Transcription(ABC):
         cost = -self.objective
         if task.free_time:
             cost = cost + par["time_penalty"] * self.stance_time
+        cost = cost + par["torque_smoothing"] * self.torque_rate_integral()
         opti.minimize(cost)
         self._build_solvers()
 
@@ -107,6 +108,19 @@ class Transcription(ABC):
         return self.control_fractions()
 
     # ------------------------------------------------------------ shared helpers
+    def torque_rate_integral(self):
+        """Integral over the stance of the squared torque rate, each joint's torque
+        relative to its saturation torque (1/s): the price ``task.torque_smoothing``
+        puts on it keeps the optimizer from chattering between torque limits where
+        the mesh cannot resolve an arc that holds a joint on its stop.
+        """
+        par = self.task.unpack(self.p)
+        peak = ca.vertcat(*self.task.gears(self.p)) * par["saturation_torque"]
+        change = (self.controls[:, 1:] - self.controls[:, :-1]) / ca.repmat(
+            peak, 1, self.controls.shape[1] - 1)
+        spacing = self.stance_time * ca.DM(np.diff(self.control_fractions())).T
+        return ca.sum2(ca.sum1(change**2) / spacing)
+
     def node_fractions(self) -> np.ndarray:
         """Node times as fractions of the stance, graded toward takeoff."""
         ratio = self.task.config.task.mesh_grading
@@ -176,7 +190,12 @@ class Transcription(ABC):
         # Compiling the graph to C (jit) was measured and not kept: on the seed 2DoF it
         # cut a warm solve from 126 to 88 ms for 8 s of gcc per configuration and
         # process; on the Hermite-Simpson 2DoF it took 127 s and gained nothing.
-        plugin = {"expand": True, "print_time": False, "error_on_fail": False}
+        # detect_simple_bounds: constraints on one variable (torque, speed and angle
+        # limits) become Ipopt bounds instead of rows with slacks; an iteration of the
+        # seed 2DoF program took 8.6 ms instead of 13.6 ms (physical 2DoF 4.6 vs 5.3 ms),
+        # the same optima from the same starts.
+        plugin = {"expand": True, "print_time": False, "error_on_fail": False,
+                  "detect_simple_bounds": True}
         ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol}
         warm = dict(ipopt, warm_start_init_point="yes", mu_init=options.warm_start_barrier,
                     warm_start_bound_push=1e-7, warm_start_slack_bound_push=1e-7,
