@@ -73,7 +73,8 @@ def test_continuation_counts_its_starts():
     table = run_sweep(every, [8.0, 10.0, 12.0], workers=1).table
     # Two cold starts each; neighbours add continuation starts in both passes.
     assert list(table["starts"]) == [3, 4, 3]
-    chained = run_sweep(load_config("mini-cheetah-1dof"), [8.0, 10.0, 12.0], workers=1).table
+    chained = run_sweep(load_config("mini-cheetah-1dof", overrides=['solver.multistart="chains"']),
+                        [8.0, 10.0, 12.0], workers=1).table
     # Chains: cold starts only at the first design; later designs continue each chain
     # (one solve per distinct chain), plus the backward pass.
     assert chained["starts"][0] == 3
