@@ -71,13 +71,15 @@ def test_parallel_batches_equal_one_process():
 def test_continuation_counts_its_starts():
     every = load_config("mini-cheetah-1dof", overrides=['solver.multistart="every_design"'])
     table = run_sweep(every, [8.0, 10.0, 12.0], workers=1).table
-    # Two cold starts each; neighbours add continuation starts in both passes.
-    assert list(table["starts"]) == [3, 4, 3]
+    # Two cold starts each, plus forward continuation from the previous design. The best
+    # at 10 and at 12 is that continuation, so the backward pass, which would continue
+    # back from them, skips them: their basin is known at the design they came from.
+    assert list(table["best_start"][1:]) == ["continuation", "continuation"]
+    assert list(table["starts"]) == [2, 3, 3]
     chained = run_sweep(load_config("mini-cheetah-1dof", overrides=['solver.multistart="chains"']),
                         [8.0, 10.0, 12.0], workers=1).table
     # Chains: cold starts only at the first design; later designs continue each chain
-    # (one solve per distinct chain), plus the backward pass.
-    assert chained["starts"][0] == 3
-    assert chained["starts"][1] <= 3 and chained["starts"][2] <= 2
+    # (one solve per distinct chain: here the two chains have merged).
+    assert list(chained["starts"]) == [2, 1, 1]
     assert chained["iterations"][1:].sum() < table["iterations"][1:].sum()
     assert np.allclose(chained["height_m"], table["height_m"], rtol=1e-4)

@@ -118,7 +118,8 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     solution are merged: the solver is deterministic, so their futures are identical.
     A chain whose solve fails restarts cold. ``"every_design"`` solves every start
     cold at every design. Both add continuation from the best neighbours, forward and
-    then backward.
+    then backward; the backward pass skips a neighbour whose best solution was
+    continued from this design (its basin is known here already).
 
     A design that raises, runs past ``timeout`` seconds (both passes together) or
     returns non-finite numbers is recorded as failed with its reason.
@@ -126,13 +127,28 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     solver = DesignSolver(config)
     shape = (len(hips), len(knee_values))
     results, raws, runs, chains = {}, {}, {}, {}
+    # Which design's solution each warm-started solve started from (by id of the run).
+    parents: dict[int, tuple] = {}
     continuation = config.solver.continuation
     every_design = config.solver.multistart == "every_design"
     total = total or shape[0] * shape[1]
 
+    def warm_solve(p, raw, origin, name="continuation"):
+        run = solver.transcription.solve(p, raw.as_guess(name))
+        parents[id(run)] = origin
+        return run
+
+    def descends_from(key, origin) -> bool:
+        """Whether the best solution at ``key`` was also reached by a run started from
+        the solution at ``origin``."""
+        best = raws[key]
+        return any(parents.get(id(run)) == origin and run.success and _same_solution(run, best)
+                   for run in runs.get(key, []))
+
     def forward_runs(i, j, p, warm):
         # The chain runs along each row; a 1D grid is one row along the hip ratio.
-        previous = chains.get((i, j - 1) if j > 0 else (i - 1, j) if shape[1] == 1 else None)
+        previous_key = (i, j - 1) if j > 0 else (i - 1, j) if shape[1] == 1 else None
+        previous = chains.get(previous_key)
         kinds = config.solver.starts
         if every_design or previous is None:
             runs = solver.attempts(hips[i], knee_values[j])
@@ -146,26 +162,30 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
                 elif id(source) in solved:  # merged chain: same solution as another
                     run = solved[id(source)]
                 else:
-                    run = solver.transcription.solve(p, source.as_guess(kind))
+                    run = warm_solve(p, source, previous_key, kind)
                     solved[id(source)] = run
                 assigned[kind] = run
                 if all(run is not r for r in runs):
                     runs.append(run)
         chains[(i, j)] = _merge_chains(assigned)
-        sources = {id(r) for r in (previous or {}).values()}
-        return runs + [solver.transcription.solve(p, g) for g, raw in warm
-                       if id(raw) not in sources]
+        # Chains have continued the previous design's solutions already.
+        sources = set() if every_design else {id(r) for r in (previous or {}).values()}
+        return runs + [warm_solve(p, raw, key) for key, raw in warm if id(raw) not in sources]
 
     def solve_at(i, j, direction):
         hip, knee = hips[i], knee_values[j]
         p = solver.task.parameters(hip, knee)
-        warm = [(raws[(a, b)].as_guess(), raws[(a, b)])
-                for a, b in _neighbours(i, j, *shape, direction)
+        warm = [((a, b), raws[(a, b)]) for a, b in _neighbours(i, j, *shape, direction)
                 if continuation and raws.get((a, b)) is not None]
         if direction > 0:
             attempt = forward_runs(i, j, p, warm)
-        else:  # backward pass: only the continuation starts, added to the earlier runs
-            attempt = [solver.transcription.solve(p, g) for g, _ in warm]
+        else:
+            # Backward pass: continuation from the neighbours solved after this design,
+            # added to the earlier runs. A neighbour whose best solution was itself
+            # continued from this design lies in a basin already explored here, so
+            # continuing back from it is skipped.
+            attempt = [warm_solve(p, raw, key) for key, raw in warm
+                       if not descends_from(key, (i, j))]
         runs[(i, j)] = runs.get((i, j), []) + attempt
         t0 = time.perf_counter()
         result, raw = solver.assess(hip, knee, runs[(i, j)])
