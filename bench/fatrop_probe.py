@@ -9,8 +9,9 @@ program written stage by stage with explicit dynamics ``x[k+1] = F(x[k], u[k])``
 engine's backward Euler ties ``x[k+1]`` implicitly, so here the next rates are controls:
 ``u[k] = (torques, rates at k+1)``, ``x[k+1] = (angles + dt*next rates, next rates)``,
 and the implicit equation of motion is an equality of stage k. That is the same
-discrete problem as the engine's (same optimum), which this probe checks, then it
-times cold and warm solves of fatrop and of Ipopt on this same stage-wise program.
+discrete problem as the engine's: the probe prints the engine's best objective (over
+its starts) next to each solver's, then times cold and warm solves of fatrop and of
+Ipopt on this same stage-wise program.
 
 Prints its figures; the engine does not use fatrop (see README, "Speed").
 """
@@ -93,8 +94,11 @@ def main():
     parser.add_argument("--next", type=float, default=9.5, help="hip ratio of the warm solve")
     args = parser.parse_args()
     config = load_config(args.preset)
-    if config.task.transcription != "backward_euler" or config.task.stance_time == "free":
-        raise SystemExit("the probe is for the fixed-time backward-Euler (seed) presets")
+    task_config = config.task
+    if (task_config.transcription != "backward_euler" or task_config.stance_time == "free"
+            or task_config.mesh_grading != 1 or task_config.torque_smoothing != 0):
+        raise SystemExit("the probe is for the seed presets: fixed-time backward Euler on a "
+                         "uniform mesh, no torque-rate price")
     engine = DesignSolver(config)
     task, intervals = engine.task, config.task.intervals
     knee = args.knee if task.dof == 2 else None

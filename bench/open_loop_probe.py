@@ -27,6 +27,8 @@ STEP = 1e-6
 
 def growth(solver: DesignSolver, hip: float, knee: float | None):
     result, raw = solver.solve(hip, knee)
+    if raw is None:  # no start converged: nothing to replay
+        return result, []
     p = solver.task.parameters(hip, knee)
     base = resimulate(solver.task, solver.transcription, raw, p).get("resim_final_state")
     factors = []
@@ -52,6 +54,9 @@ def main():
         ratios = [float(v) for v in text.split(",")]
         hip, knee = ratios[0], (ratios[1] if len(ratios) > 1 else None)
         result, factors = growth(solver, hip, knee)
+        if not factors:
+            print(f"{text:>8}: failed ({result.status})")
+            continue
         print(f"{text:>8}: height {result.height_m:.4f} m, re-simulation error "
               f"{result.resim_error:.2%}, perturbation growth by takeoff "
               + ", ".join(f"{f:.1e}" for f in factors))

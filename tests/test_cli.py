@@ -25,6 +25,8 @@ def run(*args, cwd=None):
     (["solve", "--preset", "seed-1dof", "--hip", "-3"], "gear ratio must be positive"),
     (["solve", "--preset", "seed-2dof", "--set", "leg.initial_thigh_angle_deg=95", "--hip", "5",
       "--knee", "5"], "outside thigh_angle_limits_deg"),
+    (["sweep", "--preset", "mini-cheetah-2dof", "--set", "leg.hip_clearance=0.4", "--hip", "5",
+      "--knee", "5"], "below hip_clearance = 0.4"),
     (["sweep", "--preset", "seed-1dof", "--hip", "1:x:2"], "malformed hip range '1:x:2'"),
     (["sweep", "--preset", "seed-1dof", "--hip", "5:1:1"], "STOP is below START"),
     (["sweep", "--preset", "seed-1dof", "--hip", "1:5:0"], "STEP must be positive"),

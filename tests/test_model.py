@@ -108,3 +108,16 @@ def test_reflected_rotor_inertia_grows_with_the_square_of_the_gear():
         energies.append(float(model.energy(q, qd, p)))
     rotor = task.motor.rotor_inertia
     assert energies[1] - energies[0] == pytest.approx(0.5 * rotor * (100 - 25), rel=1e-9)
+
+
+@pytest.mark.parametrize("preset", ["seed-1dof", "mini-cheetah-2dof"])
+def test_start_hip_height_of_the_config_is_the_model_geometry(preset):
+    from actuopt.config import load_config
+    from actuopt.task import JumpTask
+
+    config = load_config(preset, overrides=["leg.initial_thigh_angle_deg=37"])
+    task = JumpTask(config)
+    p = task.parameters(5.0, 5.0 if task.dof == 2 else None)
+    angles = task.start_state(p)[: task.dof]
+    hip = float(task.model.heights(angles, task.model_parameters(p))[1])
+    assert config.leg.start_hip_height() == pytest.approx(hip, rel=1e-12)

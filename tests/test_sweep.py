@@ -83,3 +83,28 @@ def test_continuation_counts_its_starts():
     assert list(chained["starts"]) == [2, 1, 1]
     assert chained["iterations"][1:].sum() < table["iterations"][1:].sum()
     assert np.allclose(chained["height_m"], table["height_m"], rtol=1e-4)
+
+
+def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():
+    from types import SimpleNamespace
+
+    from actuopt.sweep import _descends_from
+
+    def run(height, success=True):
+        return SimpleNamespace(success=success, objective=height, stance_time=0.3,
+                               states=np.full((2, 3), height))
+
+    best = run(0.5)
+    same, other = run(0.5), run(0.4)
+    here, elsewhere = (2, 3), (2, 2)
+    parents = {id(same): (here, same), id(other): (here, other)}
+    # A run from here reached the neighbour's best: its basin is known here.
+    assert _descends_from([best, same], best, here, parents)
+    # From here, but to another solution; or the best reached from elsewhere only.
+    assert not _descends_from([best, other], best, here, parents)
+    assert not _descends_from([best, same], best, elsewhere, parents)
+    # A failed run does not count, nor a stale entry whose id another object now has.
+    failed = run(0.5, success=False)
+    assert not _descends_from([failed], best, here, {id(failed): (here, failed)})
+    impostor = run(0.5)
+    assert not _descends_from([impostor], best, here, {id(impostor): (here, same)})

@@ -99,7 +99,17 @@ class LegConfig(_Section):
         self._check_start("thigh", self.initial_thigh_angle_deg)
         if self.dof == 2:
             self._check_start("shank", self.initial_shank_angle_deg)
+        if self.start_hip_height() < self.hip_clearance:
+            raise ValueError(f"the start pose holds the hip {self.start_hip_height():.4g} m "
+                             f"above the ground, below hip_clearance = {self.hip_clearance}")
         return self
+
+    def start_hip_height(self) -> float:
+        """Hip height above the foot in the start pose (the geometry of ``model/leg.py``;
+        1DoF: the shank at ``pi - thigh``)."""
+        thigh = math.radians(self.initial_thigh_angle_deg)
+        shank = math.pi - thigh if self.dof == 1 else math.radians(self.initial_shank_angle_deg)
+        return self.thigh_length * math.sin(thigh) + self.shank_length * math.sin(shank)
 
     def _check_start(self, name, angle):
         lo, hi = getattr(self, f"{name}_angle_limits_deg")

@@ -127,7 +127,8 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     solver = DesignSolver(config)
     shape = (len(hips), len(knee_values))
     results, raws, runs, chains = {}, {}, {}, {}
-    # Which design's solution each warm-started solve started from (by id of the run).
+    # id of each warm-started run -> (the design whose solution it started from, the run);
+    # the run is kept so that an id freed and reused by another object cannot match.
     parents: dict[int, tuple] = {}
     continuation = config.solver.continuation
     every_design = config.solver.multistart == "every_design"
@@ -135,15 +136,8 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
 
     def warm_solve(p, raw, origin, name="continuation"):
         run = solver.transcription.solve(p, raw.as_guess(name))
-        parents[id(run)] = origin
+        parents[id(run)] = (origin, run)
         return run
-
-    def descends_from(key, origin) -> bool:
-        """Whether the best solution at ``key`` was also reached by a run started from
-        the solution at ``origin``."""
-        best = raws[key]
-        return any(parents.get(id(run)) == origin and run.success and _same_solution(run, best)
-                   for run in runs.get(key, []))
 
     def forward_runs(i, j, p, warm):
         # The chain runs along each row; a 1D grid is one row along the hip ratio.
@@ -185,7 +179,7 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
             # continued from this design lies in a basin already explored here, so
             # continuing back from it is skipped.
             attempt = [warm_solve(p, raw, key) for key, raw in warm
-                       if not descends_from(key, (i, j))]
+                       if not _descends_from(runs.get(key, []), raw, (i, j), parents)]
         runs[(i, j)] = runs.get((i, j), []) + attempt
         t0 = time.perf_counter()
         result, raw = solver.assess(hip, knee, runs[(i, j)])
@@ -228,6 +222,17 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
         _refine(config, results, [k for k, r in results.items() if r["success"] and (
             mode == "all" or not r["resim_error"] <= accuracy)], timeout)
     return results, raws, outcomes
+
+
+def _descends_from(runs_at_design, best, origin, parents: dict) -> bool:
+    """Whether ``best``, the best solution at a design, was also reached by one of its
+    runs that started from the solution at design ``origin``."""
+    for run in runs_at_design:
+        entry = parents.get(id(run))
+        if entry is not None and entry[1] is run and entry[0] == origin \
+                and run.success and _same_solution(run, best):
+            return True
+    return False
 
 
 def _merge_chains(assigned: dict) -> dict:
