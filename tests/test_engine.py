@@ -427,9 +427,10 @@ def test_deadline_in_a_thread_fails_an_overrunning_body_when_it_ends():
 
 
 def test_timeout_stops_a_running_ipopt_solve():
-    # A 2DoF design from two cold starts: seconds of Ipopt, against the sweep's own
-    # overhead of a few tens of milliseconds.
-    config = load_config("mini-cheetah-2dof", overrides=['solver.refine="none"'])
+    # A 2DoF design on a fine mesh from two cold starts: seconds of Ipopt, against the
+    # sweep's own overhead of a few tens of milliseconds.
+    config = load_config("mini-cheetah-2dof", overrides=['solver.refine="none"',
+                                                         "task.intervals=120"])
     run_sweep(config, [9.0], [9.0], workers=1)  # builds the solver: not interruptible
     started = time.monotonic()
     untimed = run_sweep(config, [9.0], [9.0], workers=1).table
@@ -437,6 +438,7 @@ def test_timeout_stops_a_running_ipopt_solve():
     started = time.monotonic()
     timed = run_sweep(config, [9.0], [9.0], workers=1, timeout=0.2).table
     assert untimed["success"].all()
+    assert solving > 1.0, "the solve is too short to show an interruption"
     assert list(timed["status"]) == ["failed: timeout after 0.2s"]
     assert time.monotonic() - started < solving / 3
 

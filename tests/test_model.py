@@ -121,3 +121,39 @@ def test_start_hip_height_of_the_config_is_the_model_geometry(preset):
     angles = task.start_state(p)[: task.dof]
     hip = float(task.model.heights(angles, task.model_parameters(p))[1])
     assert config.leg.start_hip_height() == pytest.approx(hip, rel=1e-12)
+
+
+@pytest.mark.parametrize("preset, dof", CASES)
+def test_compact_dynamics_equal_casadi_differentiation_of_the_energy(preset, dof):
+    """The model's M and h (SymPy, compact form) against Euler-Lagrange applied to its
+    own energy function by CasADi's automatic differentiation: two derivation paths."""
+    import casadi as ca
+
+    model = _task(preset).model
+    q, qd, p = ca.SX.sym("q", dof + 1), ca.SX.sym("qd", dof + 1), ca.SX.sym("p", 12)
+    total = model.energy(q, qd, p)
+    potential = model.energy(q, ca.DM.zeros(dof + 1), p)
+    kinetic = total - potential
+    mass = ca.hessian(kinetic, qd)[0]
+    bias = ca.jtimes(ca.mtimes(mass, qd), q, qd) - ca.gradient(kinetic, q) + ca.gradient(potential, q)
+    reference = ca.Function("reference", [q, qd, p], [mass, bias])
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        args = (rng.normal(size=dof + 1), rng.normal(size=dof + 1), rng.uniform(0.05, 2.0, 12))
+        for ours, theirs in zip(model.full_dynamics(*args), reference(*args)):
+            assert np.allclose(np.asarray(ours), np.asarray(theirs), rtol=1e-12, atol=1e-12)
+        x = np.concatenate([args[0][1:], args[1][1:]])
+        mass_aa, mass_ya = model.mass_matrix(x[:dof], args[2])
+        full_mass = np.asarray(reference(np.r_[0.0, x[:dof]], np.r_[0.0, x[dof:]], args[2])[0])
+        assert np.allclose(np.asarray(mass_aa), full_mass[1:, 1:], rtol=1e-12, atol=1e-12)
+        assert np.allclose(np.asarray(mass_ya).ravel(), full_mass[0, 1:], rtol=1e-12, atol=1e-12)
+
+
+def test_compact_dynamics_keep_the_hessian_short():
+    """The reason for the compact form: the seed 1DoF program's Lagrangian Hessian is a
+    few hundred operations per node (CasADi's own derivation gave 2400)."""
+    from actuopt.solve import transcription_for
+
+    tr = transcription_for(load_config("seed-1dof"))
+    operations = tr._warm.get_function("nlp_hess_l").n_instructions()
+    assert operations < 500 * tr.intervals

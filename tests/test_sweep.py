@@ -59,13 +59,16 @@ def test_checked_height_is_the_height_that_passed_its_check():
     assert best is None or best["checked_height_m"] == table["checked_height_m"].max()
 
 
-def test_parallel_batches_equal_one_process():
+@pytest.mark.parametrize("batch_designs", [2, 1])
+def test_parallel_batches_equal_one_process(batch_designs):
     # The batch split depends on the grid only: any number of workers, the same numbers.
+    # With one design a batch, the inner designs lie on two edges, stitched in parallel.
     config = load_config("seed-1dof", overrides=["task.intervals=20"])
     hips = [6.0, 8.0, 10.0, 12.0]
-    one = run_sweep(config, hips, workers=1, batch_designs=2).table
-    two = run_sweep(config, hips, workers=2, batch_designs=2).table
+    one = run_sweep(config, hips, workers=1, batch_designs=batch_designs).table
+    two = run_sweep(config, hips, workers=2, batch_designs=batch_designs).table
     assert list(one["height_m"]) == list(two["height_m"])
+    assert list(one["starts"]) == list(two["starts"])
 
 
 def test_continuation_counts_its_starts():

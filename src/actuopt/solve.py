@@ -132,7 +132,8 @@ def time_series(tr: Transcription, raw: RawSolution, p) -> dict:
     torque = tr.control_at(t, raw.controls, raw.stance_time)
     joint_speed = np.array(model.joint_speed(states)).reshape(n, -1)
     gears = np.array(task.gears(p), float)[:, None]
-    points = [np.array(model.points(states[:n, i], 0.0, mp)) for i in range(states.shape[1])]
+    nodes = states.shape[1]
+    points = np.array(model.points.map(nodes)(states[:n], np.zeros((1, nodes)), mp))  # 2 x 3*nodes
     com = np.array(model.com.map(states.shape[1])(states, mp))
     control_t = tr.control_fractions() * raw.stance_time
     control_states = np.vstack([np.interp(control_t, t, row) for row in states])
@@ -149,8 +150,8 @@ def time_series(tr: Transcription, raw: RawSolution, p) -> dict:
         "control_t": control_t,
         "controls": raw.controls,
         "control_joint_speed": np.array(model.joint_speed(control_states)).reshape(n, -1),
-        "hip_height": np.array([pt[1, 0] for pt in points]),
-        "foot_x": np.array([pt[0, 2] for pt in points]),
+        "hip_height": points[1, 0::3],
+        "foot_x": points[0, 2::3],
         "com_height": com[1],
         "com_velocity": com[3],
     }

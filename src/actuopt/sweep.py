@@ -41,6 +41,8 @@ COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_resim
 # The split depends on the grid only, so that results do not depend on the back end
 # or on the number of workers, and a resumed sweep solves the same batches again.
 BATCH_DESIGNS = 8
+# Refinements (a few cold solves on a finer mesh each) go to the workers this many a task.
+REFINE_DESIGNS = 2
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 
 
@@ -162,9 +164,11 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
                 if all(run is not r for r in runs):
                     runs.append(run)
         chains[(i, j)] = _merge_chains(assigned)
-        # Chains have continued the previous design's solutions already.
-        sources = set() if every_design else {id(r) for r in (previous or {}).values()}
-        return runs + [warm_solve(p, raw, key) for key, raw in warm if id(raw) not in sources]
+        # Chains have continued the previous design's solutions already (a merged chain
+        # keeps one of its equal solutions, not necessarily the one that is best there).
+        sources = [] if every_design else list((previous or {}).values())
+        return runs + [warm_solve(p, raw, key) for key, raw in warm
+                       if not any(raw is r or _same_solution(raw, r) for r in sources)]
 
     def solve_at(i, j, direction):
         hip, knee = hips[i], knee_values[j]
@@ -343,12 +347,13 @@ def run_sweep(config: Config, hips, knees=None,
                 progress(done, len(keys), result)
 
     if len(blocks) > 1 and config.solver.continuation:
-        _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values), timeout)
+        _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values), timeout,
+                       backend)
     _cross_design_flags(config, results, shape)
     if config.solver.refine in ("anomalies", "failed_checks"):
         _refine(config, results, [k for k, r in results.items()
                                   if "no_jump" in r["flags"] and "refined_height_m" not in r],
-                timeout)
+                timeout, backend)
     _diagnose(config, results, outcomes)
 
     table = pd.DataFrame([_row(results[(i, j)]) for i in range(shape[0])
@@ -387,44 +392,80 @@ def _check_ratios(values, joint):
             raise ConfigError(f"{joint} gear ratio must be positive, got {value}")
 
 
-def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None):
+def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None,
+                   backend: Backend | None = None):
     """Continuation across block edges: each edge row starts from the row next to it.
 
-    A continuation start that raises or runs past ``timeout`` seconds is dropped.
+    Each edge is one task for ``backend`` (default: this process); every edge starts
+    from the solutions the batches found, so the result does not depend on the order
+    in which edges finish. A design on two edges keeps the better improvement. A
+    continuation start that raises or runs past ``timeout`` seconds is dropped.
     """
-    solver = DesignSolver(config)
-    replaced = []
-    for left, right in zip(blocks[:-1], blocks[1:]):
+    tasks = []
+    for number, (left, right) in enumerate(zip(blocks[:-1], blocks[1:])):
+        jobs = []
         for i, neighbour in ((int(left[-1]), int(right[0])), (int(right[0]), int(left[-1]))):
             for j in range(n_knee):
-                raw = raws.get((neighbour, j))
-                result = results[(i, j)]
+                raw, result = raws.get((neighbour, j)), results[(i, j)]
                 if raw is None or "error" in result:  # an outright failure stays failed
                     continue
                 knee = None if config.leg.dof == 1 else result["knee_ratio"]
-                p = solver.task.parameters(result["hip_ratio"], knee)
-                try:
-                    with deadline(timeout):
-                        attempt = solver.transcription.solve(p, raw.as_guess())
-                except (DesignTimeout, Exception):
-                    continue
-                height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
-                outcomes[(i, j)].append((attempt.start, attempt.success, height))
                 old = raws.get((i, j))
-                if attempt.success and (old is None or attempt.objective > old.objective + 1e-9):
-                    runs = [attempt]
-                    new, new_raw = solver.assess(result["hip_ratio"], knee, runs)
-                    new["starts"] = len(outcomes[(i, j)])
-                    new["solve_time_s"] = result["solve_time_s"] + attempt.solve_time
-                    new["start_heights"] = {**result["start_heights"], "continuation": height}
-                    results[(i, j)], raws[(i, j)] = new, new_raw
-                    replaced.append((i, j))
-                else:
-                    result["starts"] = len(outcomes[(i, j)])
+                jobs.append(((i, j), result["hip_ratio"], knee, raw,
+                             None if old is None else old.objective))
+        if jobs:
+            tasks.append(Task(f"edge {number}", (config, jobs, timeout)))
+    found = {}  # design -> [(outcome, improvement or None)], in edge order
+    finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
+    for task in tasks:
+        for index, outcome, improved in finished[task.id].value or []:
+            found.setdefault(index, []).append((outcome, improved))
+    replaced = []
+    for index, attempts in sorted(found.items()):
+        result = results[index]
+        outcomes[index].extend(outcome for outcome, _ in attempts)
+        better = [(outcome, improved) for outcome, improved in attempts if improved is not None]
+        if better:
+            outcome, (new, new_raw) = max(better, key=lambda b: b[1][1].objective)
+            new["solve_time_s"] = result["solve_time_s"] + new["solve_time_s"]
+            new["start_heights"] = {**result["start_heights"], "continuation": outcome[2]}
+            results[index], raws[index] = new, new_raw
+            replaced.append(index)
+            result = new
+        result["starts"] = len(outcomes[index])
     if config.solver.refine in ("failed_checks", "all"):
         _refine(config, results, [k for k in replaced if config.solver.refine == "all"
                                   or not results[k]["resim_error"] <= config.solver.accuracy],
-                timeout)
+                timeout, backend)
+
+
+def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
+    """Warm solves of one edge: ``(design, outcome, (result, raw) or None)`` each, the
+    checked result only where the start beats the design's solution."""
+    solver = DesignSolver(config)
+    out = []
+    for index, hip, knee, raw, old_objective in jobs:
+        p = solver.task.parameters(hip, knee)
+        try:
+            with deadline(timeout):
+                attempt = solver.transcription.solve(p, raw.as_guess())
+        except (DesignTimeout, Exception):
+            continue
+        height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
+        improved = None
+        if attempt.success and (old_objective is None or attempt.objective > old_objective + 1e-9):
+            new, new_raw = solver.assess(hip, knee, [attempt])
+            new["solve_time_s"] = attempt.solve_time
+            improved = (new, new_raw)
+        out.append((index, (attempt.start, attempt.success, height), improved))
+    return out
+
+
+def _run_tasks(backend: Backend | None, func, tasks: list[Task]):
+    """Run ``tasks`` through ``backend``, or in this process without one."""
+    if not tasks:
+        return iter(())
+    return (backend or LocalBackend(1)).run(func, tasks)
 
 
 def _row(result: JumpResult) -> dict:
@@ -483,24 +524,42 @@ def refinement_config(config: Config) -> Config:
     return config.model_copy(update={"task": task.model_copy(update=update)})
 
 
-def _refine(config: Config, results: dict, keys, timeout=None):
+def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend | None = None):
     """Re-solve ``keys`` on the refined mesh; record the height and its check.
 
+    With a ``backend``, the designs are spread over its workers (a few per task).
     A refinement that raises or runs past ``timeout`` seconds records no height.
     """
     if not keys:
         return
+    jobs = [(key, results[key]["hip_ratio"],
+             None if math.isnan(results[key]["knee_ratio"]) else results[key]["knee_ratio"])
+            for key in sorted(keys)]
+    size = REFINE_DESIGNS if backend is not None else len(jobs)
+    tasks = [Task(f"refine {n}", (config, jobs[n:n + size], timeout))
+             for n in range(0, len(jobs), size)]
+    for done in _run_tasks(backend, _refine_task, tasks):
+        if done.value is None:  # the task was lost: these designs stay unrefined
+            continue
+        for key, height, error, seconds in done.value:
+            result = results[key]
+            result["refined_height_m"], result["refined_resim_error"] = height, error
+            result["solve_time_s"] += seconds
+
+
+def _refine_task(config, jobs, timeout=None, progress=None) -> list:
+    """``(design, refined height, its re-simulation error, solve seconds)`` each; NaN
+    height and error for a refinement that failed."""
     solver = DesignSolver(refinement_config(config))
-    for key in keys:
-        result = results[key]
-        knee = None if math.isnan(result["knee_ratio"]) else result["knee_ratio"]
+    out = []
+    for key, hip, knee in jobs:
         started = time.perf_counter()
         try:
             with deadline(timeout):
-                refined, _ = solver.solve(result["hip_ratio"], knee)
+                refined, _ = solver.solve(hip, knee)
         except (DesignTimeout, Exception) as exc:  # the coarse answer stands, unchecked
-            refined = failed_result(result["hip_ratio"], knee, _reason(exc),
-                                    time.perf_counter() - started)
-        result["refined_height_m"] = refined["height_m"] if refined["success"] else math.nan
-        result["refined_resim_error"] = refined["resim_error"] if refined["success"] else math.nan
-        result["solve_time_s"] += refined["solve_time_s"]
+            refined = failed_result(hip, knee, _reason(exc), time.perf_counter() - started)
+        ok = refined["success"]
+        out.append((key, refined["height_m"] if ok else math.nan,
+                    refined["resim_error"] if ok else math.nan, refined["solve_time_s"]))
+    return out

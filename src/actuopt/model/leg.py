@@ -15,14 +15,23 @@ Conventions differ only in how the actuators enter:
   speeds are absolute angle rates and the rotor energy is
   ``0.5*Jr*((g2+1)*th2')**2 + 0.5*Jr*((g1+1)*th1' + th2')**2`` (1DoF: ``0.5*Jr*((g+1)*th')**2``).
 
-All physical numbers are CasADi parameters, so one model serves every design.
+The Lagrangian is written and differentiated in SymPy, and every result is brought into
+its compact form before it becomes a CasADi expression: a sum of terms, each a
+coefficient that depends on the physical parameters only times a monomial in the sines
+and cosines of the angles and the rates. The programs differentiate these expressions
+twice at every mesh node, and the coefficients are shared by all nodes; the same
+derivation through CasADi's own differentiation gave expressions several times longer
+(a backward-Euler node's Lagrangian Hessian took 1809 operations instead of a few
+hundred). All physical numbers are CasADi parameters, so one model serves every design.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import casadi as ca
+import sympy as sp
 
 GRAVITY = 9.81  # m/s^2, as in the paper
 
@@ -83,7 +92,7 @@ def _rotor_energy(dof, convention, rates, rotor_inertia, hip_ratio, knee_ratio):
     if dof == 1:
         (rate,) = rates
         spin = (hip_ratio + 1) * rate if convention == "seed" else hip_ratio * rate
-        return 0.5 * rotor_inertia * spin**2
+        return rotor_inertia * spin**2 / 2
     thigh_rate, shank_rate = rates
     if convention == "seed":
         knee_spin = (knee_ratio + 1) * shank_rate
@@ -91,7 +100,58 @@ def _rotor_energy(dof, convention, rates, rotor_inertia, hip_ratio, knee_ratio):
     else:
         hip_spin = hip_ratio * thigh_rate
         knee_spin = knee_ratio * (shank_rate - thigh_rate)
-    return 0.5 * rotor_inertia * (hip_spin**2 + knee_spin**2)
+    return rotor_inertia * (hip_spin**2 + knee_spin**2) / 2
+
+
+class _Converter:
+    """SymPy expressions -> CasADi SX, in compact (coefficient x monomial) form."""
+
+    def __init__(self, symbols: dict, atoms: list):
+        self.symbols = symbols  # sympy symbol -> SX
+        self.atoms = atoms  # state-dependent sympy atoms: sin/cos of angles, rates, y
+
+    def plain(self, expr):
+        """Direct translation of the expression tree."""
+        if expr.is_Symbol:
+            return self.symbols[expr]
+        if expr.is_Number:
+            return float(expr)
+        args = [self.plain(a) for a in expr.args]
+        if expr.is_Add:
+            return sum(args[1:], args[0])
+        if expr.is_Mul:
+            out = args[0]
+            for a in args[1:]:
+                out = out * a
+            return out
+        if expr.is_Pow:
+            return args[0] ** args[1]
+        if expr.func is sp.sin:
+            return ca.sin(args[0])
+        if expr.func is sp.cos:
+            return ca.cos(args[0])
+        raise TypeError(f"cannot translate {expr.func} to CasADi")
+
+    def __call__(self, expr):
+        """Compact translation: the parameter-only coefficients are separate factors,
+        so every node's expressions share them."""
+        expr = sp.expand(sp.expand_trig(expr))
+        if expr == 0:
+            return ca.SX(0)
+        poly = sp.Poly(expr, *self.atoms)
+        total = ca.SX(0)
+        for powers, coefficient in poly.terms():
+            term = self.plain(sp.factor(coefficient))
+            for atom, power in zip(self.atoms, powers):
+                if power:
+                    term = term * self.plain(atom) ** power
+            total = total + term
+        return total
+
+    def matrix(self, matrix):
+        rows, cols = matrix.shape
+        return ca.vertcat(*[ca.horzcat(*[self(matrix[i, j]) for j in range(cols)])
+                            for i in range(rows)])
 
 
 def build_leg_model(dof: int, convention: str) -> LegModel:
@@ -100,54 +160,64 @@ def build_leg_model(dof: int, convention: str) -> LegModel:
         raise ValueError(f"dof must be 1 or 2, got {dof}")
     if convention not in CONVENTIONS:
         raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
-    p = ca.SX.sym("p", len(PARAMETERS))
-    par = {name: p[i] for i, name in enumerate(PARAMETERS)}
+    p_sym = sp.symbols(PARAMETERS, real=True)
+    par = dict(zip(PARAMETERS, p_sym))
     l1, l2 = par["thigh_length"], par["shank_length"]
-
-    angles = ca.SX.sym("angles", dof)
-    rates = ca.SX.sym("rates", dof)
-    foot_height = ca.SX.sym("y")
-    foot_rate = ca.SX.sym("y_rate")
-    q = ca.vertcat(foot_height, angles)
-    qd = ca.vertcat(foot_rate, rates)
+    angles = sp.symbols(f"angle0:{dof}", real=True)
+    rates = sp.symbols(f"rate0:{dof}", real=True)
+    foot_height, foot_rate = sp.symbols("y y_rate", real=True)
+    q = sp.Matrix([foot_height, *angles])
+    qd = sp.Matrix([foot_rate, *rates])
 
     th1 = angles[0]
-    th2 = angles[1] if dof == 2 else ca.pi - angles[0]
-    thigh_dir = ca.vertcat(ca.cos(th1), -ca.sin(th1))
-    shank_dir = ca.vertcat(ca.cos(th2), -ca.sin(th2))
-    hip = ca.vertcat(0, foot_height + l1 * ca.sin(th1) + l2 * ca.sin(th2))
+    th2 = angles[1] if dof == 2 else sp.pi - angles[0]
+    thigh_dir = sp.Matrix([sp.cos(th1), -sp.sin(th1)])
+    shank_dir = sp.Matrix([sp.cos(th2), -sp.sin(th2)])
+    hip = sp.Matrix([0, foot_height + l1 * sp.sin(th1) + l2 * sp.sin(th2)])
     knee = hip + l1 * thigh_dir
     foot = knee + l2 * shank_dir
     thigh_com = hip + par["thigh_com"] * thigh_dir
     shank_com = knee + par["shank_com"] * shank_dir
 
-    def velocity(point):
-        return ca.jtimes(point, q, qd)
+    def time_derivative(expr):
+        return expr.jacobian(q) * qd
 
     thigh_rate = rates[0]
     shank_rate = rates[1] if dof == 2 else -rates[0]
     masses = (par["body_mass"], par["thigh_mass"], par["shank_mass"])
     bodies = (hip, thigh_com, shank_com)
-    kinetic = sum(0.5 * m * ca.sumsqr(velocity(r)) for m, r in zip(masses, bodies))
-    kinetic += 0.5 * par["thigh_inertia"] * thigh_rate**2
-    kinetic += 0.5 * par["shank_inertia"] * shank_rate**2
-    kinetic += _rotor_energy(
-        dof,
-        convention,
-        [thigh_rate] if dof == 1 else [thigh_rate, shank_rate],
-        par["rotor_inertia"],
-        par["hip_ratio"],
-        par["knee_ratio"],
-    )
+    kinetic = sum(m * time_derivative(r).dot(time_derivative(r)) / 2
+                  for m, r in zip(masses, bodies))
+    kinetic += par["thigh_inertia"] * thigh_rate**2 / 2 + par["shank_inertia"] * shank_rate**2 / 2
+    kinetic += _rotor_energy(dof, convention, [thigh_rate] if dof == 1 else [thigh_rate, shank_rate],
+                             par["rotor_inertia"], par["hip_ratio"], par["knee_ratio"])
     potential = GRAVITY * sum(m * r[1] for m, r in zip(masses, bodies))
 
     # Euler-Lagrange: M(q) q'' + h(q, q') = Q, with h = d(M q')/dq q' - dT/dq + dV/dq.
-    mass = ca.hessian(kinetic, qd)[0]
-    bias_full = (
-        ca.jtimes(ca.mtimes(mass, qd), q, qd)
-        - ca.gradient(kinetic, q)
-        + ca.gradient(potential, q)
-    )
+    kinetic = sp.expand(kinetic)
+    mass = sp.hessian(kinetic, qd)
+    bias_full = (time_derivative(mass * qd) - sp.Matrix([kinetic]).jacobian(q).T
+                 + sp.Matrix([potential]).jacobian(q).T)
+    total_mass = sum(masses)
+    com_pos = sum((m * r for m, r in zip(masses, bodies)), sp.zeros(2, 1)) / total_mass
+    com_vel = time_derivative(com_pos)
+
+    # CasADi symbols and the translation.
+    p = ca.SX.sym("p", len(PARAMETERS))
+    x_angles, x_rates = ca.SX.sym("angles", dof), ca.SX.sym("rates", dof)
+    y, y_rate = ca.SX.sym("y"), ca.SX.sym("y_rate")
+    symbols = dict(zip(p_sym, ca.vertsplit(p)))
+    symbols.update(zip(angles, ca.vertsplit(x_angles)))
+    symbols.update(zip(rates, ca.vertsplit(x_rates)))
+    symbols.update({foot_height: y, foot_rate: y_rate})
+    atoms = [f(a) for a in angles for f in (sp.sin, sp.cos)] + list(rates) + [foot_height, foot_rate]
+    to_ca = _Converter(symbols, atoms)
+
+    stance_values = {foot_height: 0, foot_rate: 0}
+    stance_mass = to_ca.matrix(mass.subs(stance_values))
+    stance_bias = to_ca.matrix(bias_full.subs(stance_values))
+    mass_aa, mass_ya = stance_mass[1:, 1:], stance_mass[0, 1:]
+    bias_a, bias_y = stance_bias[1:], stance_bias[0]
 
     # Actuation: generalized forces on the angles from the joint torques, and the joint
     # speeds the motors see. In the physical convention the knee torque acts between
@@ -155,29 +225,19 @@ def build_leg_model(dof: int, convention: str) -> LegModel:
     u = ca.SX.sym("u", dof)
     if dof == 2 and convention == "physical":
         actuation = ca.vertcat(u[0] - u[1], u[1])
-        joint_speed = ca.vertcat(rates[0], rates[1] - rates[0])
+        joint_speed = ca.vertcat(x_rates[0], x_rates[1] - x_rates[0])
     else:
         actuation = u
-        joint_speed = rates
-
+        joint_speed = x_rates
     # Stance: y = y' = y'' = 0.
-    foot_state, grounded = ca.vertcat(foot_height, foot_rate), ca.vertcat(0, 0)
-    stance_mass = ca.substitute(mass, foot_state, grounded)
-    stance_bias = ca.substitute(bias_full, foot_state, grounded)
-    mass_aa = stance_mass[1:, 1:]
-    mass_ya = stance_mass[0, 1:]
-    bias_a = stance_bias[1:]
-    bias_y = stance_bias[0]
     accel = ca.solve(mass_aa, actuation - bias_a)
     ground_force = ca.mtimes(mass_ya, accel) + bias_y
 
-    x = ca.vertcat(angles, rates)
-    total_mass = sum(masses)
-    com_pos = sum(m * r for m, r in zip(masses, bodies)) / total_mass
-    com_vel = ca.jtimes(com_pos, q, qd)
-    com_stance = ca.substitute(ca.vertcat(com_pos, com_vel), foot_state, grounded)
-    knee_height = ca.substitute(knee[1], foot_height, 0)
-    hip_height = ca.substitute(hip[1], foot_height, 0)
+    x = ca.vertcat(x_angles, x_rates)
+    q_ca, qd_ca = ca.vertcat(y, x_angles), ca.vertcat(y_rate, x_rates)
+    com_stance = to_ca.matrix(sp.Matrix([*com_pos, *com_vel]).subs(stance_values))
+    heights = to_ca.matrix(sp.Matrix([knee[1], hip[1]]).subs(foot_height, 0))
+    points = to_ca.matrix(sp.Matrix.hstack(hip, knee, foot))
 
     f = ca.Function
     return LegModel(
@@ -186,13 +246,13 @@ def build_leg_model(dof: int, convention: str) -> LegModel:
         acceleration=f("acceleration", [x, u, p], [accel]),
         ground_force=f("ground_force", [x, u, p], [ground_force]),
         stance=f("stance", [x, u, p], [accel, ground_force]),
-        mass_matrix=f("mass_matrix", [angles, p], [mass_aa, mass_ya]),
+        mass_matrix=f("mass_matrix", [x_angles, p], [mass_aa, mass_ya]),
         bias=f("bias", [x, p], [bias_a, bias_y]),
         actuation=f("actuation", [u], [actuation]),
         joint_speed=f("joint_speed", [x], [joint_speed]),
         com=f("com", [x, p], [com_stance]),
-        heights=f("heights", [angles, p], [ca.vertcat(knee_height, hip_height)]),
-        points=f("points", [angles, foot_height, p], [ca.horzcat(hip, knee, foot)]),
-        energy=f("energy", [q, qd, p], [kinetic + potential]),
-        full_dynamics=f("full_dynamics", [q, qd, p], [mass, bias_full]),
+        heights=f("heights", [x_angles, p], [heights]),
+        points=f("points", [x_angles, y, p], [points]),
+        energy=f("energy", [q_ca, qd_ca, p], [to_ca(kinetic + potential)]),
+        full_dynamics=f("full_dynamics", [q_ca, qd_ca, p], [to_ca.matrix(mass), to_ca.matrix(bias_full)]),
     )
