@@ -117,8 +117,8 @@ class JumpTask:
         task, solver = self.config.task, self.config.solver
         return (self.dof, self.convention, self.envelope, self.free_time,
                 task.countermovement, task.objective, task.transcription, task.intervals,
-                task.mesh_grading, solver.max_iter, solver.tol, solver.warm_start,
-                solver.warm_start_barrier)
+                task.mesh_grading, task.torque_smoothing > 0, solver.max_iter, solver.tol,
+                solver.warm_start, solver.warm_start_barrier)
 
     # ------------------------------------------------------------ symbolic pieces
     @staticmethod

@@ -86,7 +86,8 @@ class Transcription(ABC):
         cost = -self.objective
         if task.free_time:
             cost = cost + par["time_penalty"] * self.stance_time
-        cost = cost + par["torque_smoothing"] * self.torque_rate_integral()
+        if task.config.task.torque_smoothing > 0:  # else no terms in the Hessian at all
+            cost = cost + par["torque_smoothing"] * self.torque_rate_integral()
         opti.minimize(cost)
         self._build_solvers()
 
