@@ -290,8 +290,8 @@ def run_sweep(config: Config, hips, knees=None,
     The hip rows are split into batches (:func:`grid_batches`) that ``backend`` runs
     (default: ``workers`` local processes). With a ``store``, designs found there are
     not solved again and each batch is stored as it completes. Designs on batch edges
-    then get one more continuation start from across the edge; flags, refinement of
-    anomalies and diagnosis follow, in this process.
+    then get continuation starts from across the edge, and anomalies are refined (both
+    as tasks for ``backend``); flags and diagnosis follow, in this process.
 
     ``progress(done, total, result)`` is called for each design as its batch completes;
     ``monitor`` (:class:`actuopt.progress.SweepMonitor`) gets the finer events.
@@ -396,55 +396,69 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
                    backend: Backend | None = None):
     """Continuation across block edges: each edge row starts from the row next to it.
 
-    Each edge is one task for ``backend`` (default: this process); every edge starts
-    from the solutions the batches found, so the result does not depend on the order
-    in which edges finish. A design on two edges keeps the better improvement. A
-    continuation start that raises or runs past ``timeout`` seconds is dropped.
+    Edges run in rounds, each edge one task for ``backend`` (default: this process).
+    The first round continues every edge row from the row across; a later round
+    continues from the designs the round before improved, into their other
+    neighbours across an edge, so an improvement travels on as far as it helps. A
+    round starts from the solutions the round before left, so the result does not
+    depend on the order in which tasks finish; a design improved from two sides keeps
+    the better. A continuation start that raises or runs past ``timeout`` seconds is
+    dropped.
     """
-    tasks = []
+    partners = {}  # design -> [(edge number, design across that edge)]
     for number, (left, right) in enumerate(zip(blocks[:-1], blocks[1:])):
-        jobs = []
         for i, neighbour in ((int(left[-1]), int(right[0])), (int(right[0]), int(left[-1]))):
             for j in range(n_knee):
-                raw, result = raws.get((neighbour, j)), results[(i, j)]
-                if raw is None or "error" in result:  # an outright failure stays failed
-                    continue
-                knee = None if config.leg.dof == 1 else result["knee_ratio"]
-                old = raws.get((i, j))
-                jobs.append(((i, j), result["hip_ratio"], knee, raw,
-                             None if old is None else old.objective))
-        if jobs:
-            tasks.append(Task(f"edge {number}", (config, jobs, timeout)))
-    found = {}  # design -> [(outcome, improvement or None)], in edge order
-    finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
-    for task in tasks:
-        for index, outcome, improved in finished[task.id].value or []:
-            found.setdefault(index, []).append((outcome, improved))
-    replaced = []
-    for index, attempts in sorted(found.items()):
-        result = results[index]
-        outcomes[index].extend(outcome for outcome, _ in attempts)
-        better = [(outcome, improved) for outcome, improved in attempts if improved is not None]
-        if better:
-            outcome, (new, new_raw) = max(better, key=lambda b: b[1][1].objective)
-            new["solve_time_s"] = result["solve_time_s"] + new["solve_time_s"]
-            new["start_heights"] = {**result["start_heights"], "continuation": outcome[2]}
-            results[index], raws[index] = new, new_raw
-            replaced.append(index)
-            result = new
-        result["starts"] = len(outcomes[index])
+                partners.setdefault((i, j), []).append((number, (neighbour, j)))
+    pairs = [(number, target, source) for target, across in sorted(partners.items())
+             for number, source in across]
+    replaced, rounds = set(), 0
+    while pairs:
+        rounds += 1
+        by_edge = {}
+        for number, target, source in pairs:
+            raw, result = raws.get(source), results[target]
+            if raw is None or "error" in result:  # an outright failure stays failed
+                continue
+            knee = None if config.leg.dof == 1 else result["knee_ratio"]
+            old = raws.get(target)
+            by_edge.setdefault(number, []).append(
+                (target, source, result["hip_ratio"], knee, raw, None if old is None else old.objective))
+        tasks = [Task(f"edge {number} round {rounds}", (config, jobs, timeout))
+                 for number, jobs in sorted(by_edge.items())]
+        found = {}  # design -> [(source, outcome, improvement or None)], in edge order
+        finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
+        for task in tasks:
+            for target, source, outcome, improved in finished[task.id].value or []:
+                found.setdefault(target, []).append((source, outcome, improved))
+        improved_from = {}
+        for target, attempts in sorted(found.items()):
+            result = results[target]
+            outcomes[target].extend(outcome for _, outcome, _ in attempts)
+            better = [a for a in attempts if a[2] is not None]
+            if better:
+                source, outcome, (new, new_raw) = max(better, key=lambda a: a[2][1].objective)
+                new["solve_time_s"] = result["solve_time_s"] + new["solve_time_s"]
+                new["start_heights"] = {**result["start_heights"], "continuation": outcome[2]}
+                results[target], raws[target] = new, new_raw
+                replaced.add(target)
+                improved_from[target] = source
+                result = new
+            result["starts"] = len(outcomes[target])
+        pairs = [(number, onward, target) for target, source in sorted(improved_from.items())
+                 for number, onward in partners[target] if onward != source]
     if config.solver.refine in ("failed_checks", "all"):
-        _refine(config, results, [k for k in replaced if config.solver.refine == "all"
+        _refine(config, results, [k for k in sorted(replaced) if config.solver.refine == "all"
                                   or not results[k]["resim_error"] <= config.solver.accuracy],
                 timeout, backend)
 
 
 def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
-    """Warm solves of one edge: ``(design, outcome, (result, raw) or None)`` each, the
-    checked result only where the start beats the design's solution."""
+    """Warm solves of one edge: ``(design, source, outcome, (result, raw) or None)``
+    each, the checked result only where the start beats the design's solution."""
     solver = DesignSolver(config)
     out = []
-    for index, hip, knee, raw, old_objective in jobs:
+    for target, source, hip, knee, raw, old_objective in jobs:
         p = solver.task.parameters(hip, knee)
         try:
             with deadline(timeout):
@@ -457,7 +471,7 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
             new, new_raw = solver.assess(hip, knee, [attempt])
             new["solve_time_s"] = attempt.solve_time
             improved = (new, new_raw)
-        out.append((index, (attempt.start, attempt.success, height), improved))
+        out.append((target, source, (attempt.start, attempt.success, height), improved))
     return out
 
 
