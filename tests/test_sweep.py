@@ -71,6 +71,27 @@ def test_parallel_batches_equal_one_process(batch_designs):
     assert list(one["starts"]) == list(two["starts"])
 
 
+def test_lost_edge_tasks_leave_the_batches_results():
+    """An edge task lost with its worker adds no start; the sweep still completes."""
+    from actuopt.execution import LocalBackend, TaskDone
+
+    class LosesEdges(LocalBackend):
+        def run(self, func, tasks, on_design=None, on_retry=None):
+            for task in tasks:
+                if task.id.startswith("edge"):
+                    yield TaskDone(task, error="worker process died (3 attempts)")
+                else:
+                    yield from super().run(func, [task], on_design, on_retry)
+
+    config = load_config("seed-1dof", overrides=["task.intervals=20"])
+    hips = [6.0, 8.0, 10.0, 12.0]
+    lossy = run_sweep(config, hips, backend=LosesEdges(1), batch_designs=2).table
+    normal = run_sweep(config, hips, workers=1, batch_designs=2).table
+    assert lossy["success"].all()
+    # The edge designs (8 and 10) got one start more from across the edge, unless lost.
+    assert list(normal["starts"] - lossy["starts"]) == [0, 1, 1, 0]
+
+
 def test_continuation_counts_its_starts():
     every = load_config("mini-cheetah-1dof", overrides=['solver.multistart="every_design"'])
     table = run_sweep(every, [8.0, 10.0, 12.0], workers=1).table

@@ -413,6 +413,8 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
     pairs = [(number, target, source) for target, across in sorted(partners.items())
              for number, source in across]
     replaced, rounds = set(), 0
+    if pairs:
+        _prebuild(backend, config)
     while pairs:
         rounds += 1
         by_edge = {}
@@ -426,24 +428,30 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
                 (target, source, result["hip_ratio"], knee, raw, None if old is None else old.objective))
         tasks = [Task(f"edge {number} round {rounds}", (config, jobs, timeout))
                  for number, jobs in sorted(by_edge.items())]
-        found = {}  # design -> [(source, outcome, improvement or None)], in edge order
+        found = {}  # design -> [(source, outcome, seconds, improvement or None)], in edge order
         finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
         for task in tasks:
-            for target, source, outcome, improved in finished[task.id].value or []:
-                found.setdefault(target, []).append((source, outcome, improved))
+            for target, source, outcome, seconds, improved in finished[task.id].value or []:
+                found.setdefault(target, []).append((source, outcome, seconds, improved))
         improved_from = {}
         for target, attempts in sorted(found.items()):
-            result = results[target]
-            outcomes[target].extend(outcome for _, outcome, _ in attempts)
-            better = [a for a in attempts if a[2] is not None]
+            result, current = results[target], raws.get(target)
+            outcomes[target].extend(a[1] for a in attempts)
+            seconds = sum(a[2] for a in attempts)
+            # A start that reaches the design's own solution again (higher only by the
+            # solver's tolerance) improves nothing: the design keeps its result.
+            better = [a for a in attempts if a[3] is not None
+                      and (current is None or not _same_solution(a[3][1], current))]
             if better:
-                source, outcome, (new, new_raw) = max(better, key=lambda a: a[2][1].objective)
-                new["solve_time_s"] = result["solve_time_s"] + new["solve_time_s"]
+                source, outcome, _, (new, new_raw) = max(better, key=lambda a: a[3][1].objective)
+                new["solve_time_s"] = result["solve_time_s"] + seconds
                 new["start_heights"] = {**result["start_heights"], "continuation": outcome[2]}
                 results[target], raws[target] = new, new_raw
                 replaced.add(target)
                 improved_from[target] = source
                 result = new
+            else:
+                result["solve_time_s"] += seconds
             result["starts"] = len(outcomes[target])
         pairs = [(number, onward, target) for target, source in sorted(improved_from.items())
                  for number, onward in partners[target] if onward != source]
@@ -454,8 +462,8 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
 
 
 def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
-    """Warm solves of one edge: ``(design, source, outcome, (result, raw) or None)``
-    each, the checked result only where the start beats the design's solution."""
+    """Warm solves of one edge: ``(design, source, outcome, seconds, (result, raw) or
+    None)`` each, the checked result only where the start beats the design's solution."""
     solver = DesignSolver(config)
     out = []
     for target, source, hip, knee, raw, old_objective in jobs:
@@ -468,11 +476,17 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
         height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
         improved = None
         if attempt.success and (old_objective is None or attempt.objective > old_objective + 1e-9):
-            new, new_raw = solver.assess(hip, knee, [attempt])
-            new["solve_time_s"] = attempt.solve_time
-            improved = (new, new_raw)
-        out.append((target, source, (attempt.start, attempt.success, height), improved))
+            improved = solver.assess(hip, knee, [attempt])
+        out.append((target, source, (attempt.start, attempt.success, height),
+                    attempt.solve_time, improved))
     return out
+
+
+def _prebuild(backend: Backend | None, config: Config):
+    """Build the program here before local worker processes fork, so that every pool
+    of a later phase inherits it instead of building it again in each worker."""
+    if isinstance(backend, LocalBackend) and backend.workers > 1:
+        DesignSolver(config)
 
 
 def _run_tasks(backend: Backend | None, func, tasks: list[Task]):
@@ -550,6 +564,7 @@ def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend 
              None if math.isnan(results[key]["knee_ratio"]) else results[key]["knee_ratio"])
             for key in sorted(keys)]
     size = REFINE_DESIGNS if backend is not None else len(jobs)
+    _prebuild(backend, refinement_config(config))
     tasks = [Task(f"refine {n}", (config, jobs[n:n + size], timeout))
              for n in range(0, len(jobs), size)]
     for done in _run_tasks(backend, _refine_task, tasks):

@@ -27,7 +27,6 @@ hundred). All physical numbers are CasADi parameters, so one model serves every 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import casadi as ca
@@ -114,7 +113,7 @@ class _Converter:
         """Direct translation of the expression tree."""
         if expr.is_Symbol:
             return self.symbols[expr]
-        if expr.is_Number:
+        if expr.is_number:  # any constant, pi included
             return float(expr)
         args = [self.plain(a) for a in expr.args]
         if expr.is_Add:
