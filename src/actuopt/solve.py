@@ -134,7 +134,7 @@ def time_series(tr: Transcription, raw: RawSolution, p) -> dict:
     gears = np.array(task.gears(p), float)[:, None]
     nodes = states.shape[1]
     points = np.array(model.points.map(nodes)(states[:n], np.zeros((1, nodes)), mp))  # 2 x 3*nodes
-    com = np.array(model.com.map(states.shape[1])(states, mp))
+    com = np.array(model.com.map(nodes)(states, mp))
     control_t = tr.control_fractions() * raw.stance_time
     control_states = np.vstack([np.interp(control_t, t, row) for row in states])
     return {

@@ -423,9 +423,8 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
             if raw is None or "error" in result:  # an outright failure stays failed
                 continue
             knee = None if config.leg.dof == 1 else result["knee_ratio"]
-            old = raws.get(target)
             by_edge.setdefault(number, []).append(
-                (target, source, result["hip_ratio"], knee, raw, None if old is None else old.objective))
+                (target, source, result["hip_ratio"], knee, raw, raws.get(target)))
         tasks = [Task(f"edge {number} round {rounds}", (config, jobs, timeout))
                  for number, jobs in sorted(by_edge.items())]
         found = {}  # design -> [(source, outcome, seconds, improvement or None)], in edge order
@@ -435,13 +434,10 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
                 found.setdefault(target, []).append((source, outcome, seconds, improved))
         improved_from = {}
         for target, attempts in sorted(found.items()):
-            result, current = results[target], raws.get(target)
+            result = results[target]
             outcomes[target].extend(a[1] for a in attempts)
             seconds = sum(a[2] for a in attempts)
-            # A start that reaches the design's own solution again (higher only by the
-            # solver's tolerance) improves nothing: the design keeps its result.
-            better = [a for a in attempts if a[3] is not None
-                      and (current is None or not _same_solution(a[3][1], current))]
+            better = [a for a in attempts if a[3] is not None]
             if better:
                 source, outcome, _, (new, new_raw) = max(better, key=lambda a: a[3][1].objective)
                 new["solve_time_s"] = result["solve_time_s"] + seconds
@@ -463,10 +459,12 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
 
 def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
     """Warm solves of one edge: ``(design, source, outcome, seconds, (result, raw) or
-    None)`` each, the checked result only where the start beats the design's solution."""
+    None)`` each, the checked result only where the start beats the design's solution
+    ``current``. A start that reaches that solution again (higher only by the solver's
+    tolerance) improves nothing: the design keeps its result."""
     solver = DesignSolver(config)
     out = []
-    for target, source, hip, knee, raw, old_objective in jobs:
+    for target, source, hip, knee, raw, current in jobs:
         p = solver.task.parameters(hip, knee)
         try:
             with deadline(timeout):
@@ -475,7 +473,8 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
             continue
         height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
         improved = None
-        if attempt.success and (old_objective is None or attempt.objective > old_objective + 1e-9):
+        if attempt.success and (current is None or (attempt.objective > current.objective + 1e-9
+                                                     and not _same_solution(attempt, current))):
             improved = solver.assess(hip, knee, [attempt])
         out.append((target, source, (attempt.start, attempt.success, height),
                     attempt.solve_time, improved))

@@ -68,6 +68,11 @@ class JumpTask:
         return self.config.task.stance_time == "free"
 
     @property
+    def prices_torque_rate(self) -> bool:
+        """Whether the cost has the torque-rate term (built only for a positive weight)."""
+        return self.config.task.torque_smoothing > 0
+
+    @property
     def line_sides(self) -> tuple[str, ...]:
         """Which sides of the voltage band each joint's motor obeys.
 
@@ -117,7 +122,7 @@ class JumpTask:
         task, solver = self.config.task, self.config.solver
         return (self.dof, self.convention, self.envelope, self.free_time,
                 task.countermovement, task.objective, task.transcription, task.intervals,
-                task.mesh_grading, task.torque_smoothing > 0, solver.max_iter, solver.tol,
+                task.mesh_grading, self.prices_torque_rate, solver.max_iter, solver.tol,
                 solver.warm_start, solver.warm_start_barrier)
 
     # ------------------------------------------------------------ symbolic pieces

@@ -86,7 +86,7 @@ class Transcription(ABC):
         cost = -self.objective
         if task.free_time:
             cost = cost + par["time_penalty"] * self.stance_time
-        if task.config.task.torque_smoothing > 0:  # else no terms in the Hessian at all
+        if task.prices_torque_rate:  # else no terms in the Hessian at all
             cost = cost + par["torque_smoothing"] * self.torque_rate_integral()
         opti.minimize(cost)
         self._build_solvers()
@@ -187,7 +187,8 @@ class Transcription(ABC):
         nlp = {"x": opti.x, "p": opti.p, "f": opti.f, "g": opti.g}
         options = self.task.config.solver
         # expand: evaluate in CasADi's scalar (SX) virtual machine; the Lagrangian Hessian
-        # of the seed 2DoF program takes 3.9 ms this way, 30 ms as the matrix (MX) graph.
+        # of the seed 2DoF program took 3.9 ms this way, 30 ms as the matrix (MX) graph
+        # (both with the earlier model; its compact form now takes 0.55 ms).
         # Compiling the graph to C (jit) was measured and not kept: on the seed 2DoF it
         # cut a warm solve from 126 to 88 ms for 8 s of gcc per configuration and
         # process; on the Hermite-Simpson 2DoF it took 127 s and gained nothing.
