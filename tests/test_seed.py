@@ -20,8 +20,10 @@ def test_seed_heights(preset, overrides, ratios, height):
     assert result.height_m == pytest.approx(height, rel=0.01)
     # Every start of the paper's own problem agrees here: no local optimum.
     assert max(result.start_heights.values()) - min(result.start_heights.values()) < 1e-4
-    # The paper's backward Euler at its step is inaccurate: re-simulation says so.
+    # The paper's backward Euler at its step is inaccurate: re-simulation says so, open
+    # loop and held on the plan by feedback alike.
     assert result.resim_error > 0.05
+    assert result.check_error > 0.05
 
 
 @pytest.mark.slow

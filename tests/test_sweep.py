@@ -51,7 +51,7 @@ def test_checked_height_is_the_height_that_passed_its_check():
         else:
             assert "discretization" in row["artefact"]
             assert not math.isnan(row["refined_height_m"])
-            if row["refined_resim_error"] <= accuracy:
+            if row["refined_check_error"] <= accuracy:
                 assert row["checked_height_m"] == row["refined_height_m"]
             else:
                 assert math.isnan(row["checked_height_m"])

@@ -82,7 +82,8 @@ def failed_result(hip, knee, reason: str, solve_time: float = 0.0) -> JumpResult
                       hip_ratio=float(hip), knee_ratio=nan if knee is None else float(knee),
                       height_m=nan, takeoff_velocity_mps=nan, stance_time_s=nan,
                       flags="failed", resim_height_m=nan, resim_error=nan,
-                      resim_min_ground_force_n=nan, best_start="", start_spread=nan,
+                      resim_min_ground_force_n=nan, tracked_height_m=nan, tracked_error=nan,
+                      feedback_energy=nan, check_error=nan, best_start="", start_spread=nan,
                       bang_bang_fraction=nan, foot_travel_m=nan, starts=0, iterations=0,
                       solve_time_s=float(solve_time), start_heights={}, artefact="",
                       error=reason)

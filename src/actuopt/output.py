@@ -134,7 +134,8 @@ def sweep_summary(sweep) -> dict:
         "config": sweep.config.model_dump(mode="json"),
     }
     keys = ("hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stance_time_s",
-            "resim_height_m", "resim_error", "refined_height_m", "refined_resim_error",
+            "resim_height_m", "resim_error", "tracked_height_m", "feedback_energy", "check_error",
+            "refined_height_m", "refined_check_error",
             "checked_height_m", "flags", "artefact", "status")
     if best is not None:
         # `best`: the optimizer's best height; `best_checked`: the best height that

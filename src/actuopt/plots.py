@@ -41,7 +41,7 @@ def height_curve(table, path, title=""):
     ax.fill_between(ok["hip_ratio"], ok["height_m"], color=JOINT_COLOURS["hip"], alpha=0.25)
     ax.plot(ok["hip_ratio"], ok["height_m"], color=JOINT_COLOURS["hip"], label="optimized")
     if ok["resim_height_m"].notna().any():
-        ax.plot(ok["hip_ratio"], ok["resim_height_m"], ":", color="0.3", label="re-simulated")
+        ax.plot(ok["hip_ratio"], ok["resim_height_m"], ":", color="0.3", label="re-simulated (open loop)")
     if ok["refined_height_m"].notna().any():
         ax.plot(ok["hip_ratio"], ok["refined_height_m"], "s", ms=4, color="0.1",
                 label="re-solved on a finer mesh")

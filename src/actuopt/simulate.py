@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import math
 
 import casadi as ca
 import numpy as np
@@ -47,47 +48,136 @@ def _stance_integrator(dof: int, convention: str, intervals: int) -> ca.Function
     return middle_end.mapaccum("stance", intervals)
 
 
-def resimulate(task: JumpTask, transcription, raw, parameters) -> dict:
-    """Integrate the stance dynamics under the solution's own torque profile.
+@functools.lru_cache(maxsize=16)
+def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Function:
+    """The stance under the solution's torque plus a feedback holding it on its plan.
 
-    The integration restarts at every mesh interval, where the interpolated torque may
-    have a kink or jump (every transcription's torque is constant or linear within an
-    interval). Returns the re-simulated height, the relative error of the optimizer's
-    height against it, and the smallest ground force met at the interval ends and
-    middles (negative means the foot would have left the ground early).
+    Within each interval the planned angles are the cubic Hermite polynomial through the
+    node angles and rates (a Hermite-Simpson solution's own interpolant), and the feedback
+    is critically damped at ``bandwidth`` rad/s in the leg's own inertia,
+    ``A u_fb = M (bandwidth**2 e + 2 bandwidth e')``, so that one bandwidth suits every gear
+    ratio. Two quadratures: the feedback's work, and the work the joint torques do counted
+    gross (a weak leg may end its stance with less energy than it started with).
+    Returns (x0, per-interval parameters) -> (interval end states, work per interval).
     """
+    model, n = leg_model(dof, convention), dof
+    x = ca.SX.sym("x", model.n_state)
+    s = ca.SX.sym("s")
+    u_start, u_end = ca.SX.sym("u_start", n), ca.SX.sym("u_end", n)
+    h = ca.SX.sym("h")
+    plan_start, plan_end = ca.SX.sym("plan_start", 2 * n), ca.SX.sym("plan_end", 2 * n)
+    bandwidth = ca.SX.sym("bandwidth")
+    mp = ca.SX.sym("mp", len(PARAMETERS))
+    q0, v0, q1, v1 = plan_start[:n], plan_start[n:], plan_end[:n], plan_end[n:]
+    planned_angle = ((2 * s**3 - 3 * s**2 + 1) * q0 + (s**3 - 2 * s**2 + s) * h * v0
+                     + (3 * s**2 - 2 * s**3) * q1 + (s**3 - s**2) * h * v1)
+    planned_rate = ((6 * s**2 - 6 * s) * (q0 - q1) / h + (3 * s**2 - 4 * s + 1) * v0
+                    + (3 * s**2 - 2 * s) * v1)
+    angle_error, rate_error = planned_angle - x[:n], planned_rate - x[n:]
+    inertia = model.mass_matrix(x[:n], mp)[0]
+    u = ca.SX.sym("u", n)
+    actuation = ca.jacobian(model.actuation(u), u)  # constant: generalized forces = A u
+    feedback = ca.solve(actuation, ca.mtimes(inertia, bandwidth**2 * angle_error
+                                             + 2 * bandwidth * rate_error))
+    torque = u_start + s * (u_end - u_start) + feedback
+    speed = model.joint_speed(x)
+    dae = {"x": x, "t": s,
+           "p": ca.vertcat(u_start, u_end, h, plan_start, plan_end, bandwidth, mp),
+           "ode": h * ca.vertcat(x[n:], model.acceleration(x, torque, mp)),
+           "quad": h * ca.vertcat(ca.dot(feedback, speed), ca.fabs(ca.dot(torque, speed)))}
+    step = ca.integrator("tracked_interval", "cvodes", dae, 0.0, 1.0,
+                         {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000})
+    x0 = ca.MX.sym("x0", model.n_state)
+    p = ca.MX.sym("p", step.size1_in("p"))
+    out = step(x0=x0, p=p)
+    return ca.Function("step", [x0, p], [out["xf"], out["qf"]]).mapaccum("tracked", intervals)
+
+
+def _torque_profile(transcription, raw):
+    """Interval ends and the torque just inside them (every transcription's torque is
+    constant or linear within an interval; a zero-order hold keeps its own value)."""
     stance = raw.stance_time
-    model, mp = task.model, np.asarray(parameters[: len(PARAMETERS)], float)
     edges = transcription.node_fractions() * stance
-    intervals = len(edges) - 1
-    # Torque just inside each interval's ends: a zero-order hold keeps its own value.
     inset = 1e-9 * np.diff(edges)
     u_start = transcription.control_at(edges[:-1] + inset, raw.controls, stance)
     u_end = transcription.control_at(edges[1:] - inset, raw.controls, stance)
-    per_interval = np.vstack([u_start, u_end, np.diff(edges)[None, :],
-                              np.repeat(mp[:, None], intervals, axis=1)])
+    return edges, u_start, u_end
+
+
+def _relative_error(planned: float, simulated: float) -> float:
+    if simulated > 0:
+        return float(abs(planned - simulated) / simulated)
+    return 0.0 if planned == 0 else math.inf
+
+
+def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float = 100.0) -> dict:
+    """Check a solution by integrating the stance dynamics under its torque profile.
+
+    Two replays, each with an adaptive integrator (CVODES, restarted at every mesh
+    interval, where the interpolated torque may have a kink or jump):
+
+    * open loop: the torque profile alone. Returns the re-simulated height, the relative
+      error of the optimizer's height against it, and the smallest ground force met at
+      the interval ends and middles (negative: the foot would have left early).
+    * tracked: the torque profile plus a stiff feedback onto the planned trajectory
+      (see :func:`_tracking_integrator`). Deep crouches are open-loop unstable: a
+      deviation of 1e-6 grows a million-fold by takeoff, so an open-loop replay
+      magnifies the mesh's small errors into large ones. With feedback the replay
+      follows the plan, and what the check then measures is how much work the feedback
+      had to add: a plan the true dynamics cannot follow (one that invents energy
+      between the nodes) needs a lot; a consistent plan needs almost none.
+
+    ``check_error`` is what the sweep's accuracy bound applies to: the open-loop error,
+    or, if smaller, the larger of the tracked height error and the feedback's share of
+    the work.
+    """
+    model, mp = task.model, np.asarray(parameters[: len(PARAMETERS)], float)
+    edges, u_start, u_end = _torque_profile(transcription, raw)
+    intervals = len(edges) - 1
+    steps = np.diff(edges)[None, :]
     x0 = np.asarray(raw.states[:, 0], float)
-    try:
-        ends, middles = _stance_integrator(task.dof, task.convention, intervals)(
-            x0, per_interval)
-    except RuntimeError as exc:  # the integrator gave up (e.g. a diverging state)
-        return {"resim_height": float("nan"), "resim_error": float("nan"),
-                "resim_min_ground_force": float("nan"),
-                "resim_status": str(exc).splitlines()[-1][:200]}
-    ends, middles = np.asarray(ends), np.asarray(middles)
-    force = model.ground_force.map(2 * intervals)
-    forces = np.asarray(force(np.hstack([ends, middles]),
-                              np.hstack([u_end, 0.5 * (u_start + u_end)]), mp)).ravel()
-    x = ends[:, -1]
-    if not np.all(np.isfinite(x)):
-        return {"resim_height": float("nan"), "resim_error": float("nan"),
-                "resim_min_ground_force": float("nan"), "resim_status": "non-finite state"}
-    height = task.height(x, parameters)
     planned = task.height(raw.states[:, -1], parameters)
-    error = abs(planned - height) / height if height > 0 else (0.0 if planned == 0 else np.inf)
-    return {"resim_height": height, "resim_error": float(error),
-            "resim_min_ground_force": float(forces.min()), "resim_status": "ok",
-            "resim_final_state": x}
+    nan = float("nan")
+    out = {"resim_height": nan, "resim_error": nan, "resim_min_ground_force": nan,
+           "resim_status": "ok", "tracked_height": nan, "tracked_error": nan,
+           "feedback_energy": nan, "check_error": nan}
+
+    per_interval = np.vstack([u_start, u_end, steps, np.repeat(mp[:, None], intervals, axis=1)])
+    try:
+        ends, middles = _stance_integrator(task.dof, task.convention, intervals)(x0, per_interval)
+        ends, middles = np.asarray(ends), np.asarray(middles)
+    except RuntimeError as exc:  # the integrator gave up (e.g. a diverging state)
+        out["resim_status"] = str(exc).splitlines()[-1][:200]
+    else:
+        if np.all(np.isfinite(ends[:, -1])):
+            force = model.ground_force.map(2 * intervals)
+            forces = np.asarray(force(np.hstack([ends, middles]),
+                                      np.hstack([u_end, 0.5 * (u_start + u_end)]), mp)).ravel()
+            height = task.height(ends[:, -1], parameters)
+            out.update(resim_height=height, resim_error=_relative_error(planned, height),
+                       resim_min_ground_force=float(forces.min()), resim_final_state=ends[:, -1])
+        else:
+            out["resim_status"] = "non-finite state"
+
+    plan = np.asarray(raw.states, float)
+    per_interval = np.vstack([u_start, u_end, steps, plan[:, :-1], plan[:, 1:],
+                              np.full((1, intervals), float(bandwidth)),
+                              np.repeat(mp[:, None], intervals, axis=1)])
+    try:
+        ends, work = _tracking_integrator(task.dof, task.convention, intervals)(x0, per_interval)
+        ends, work = np.asarray(ends), np.asarray(work).sum(axis=1)
+    except RuntimeError:
+        ends = None
+    if ends is not None and np.all(np.isfinite(ends[:, -1])) and np.all(np.isfinite(work)):
+        height = task.height(ends[:, -1], parameters)
+        feedback_work, gross_work = work
+        share = abs(feedback_work) / gross_work if gross_work > 0 else math.inf
+        out.update(tracked_height=height, tracked_error=_relative_error(planned, height),
+                   feedback_energy=float(share))
+    checks = [out["resim_error"], max(out["tracked_error"], out["feedback_energy"])]
+    finite = [c for c in checks if not math.isnan(c)]
+    out["check_error"] = min(finite) if finite else nan
+    return out
 
 
 def bang_bang_jump(task: JumpTask, hip: float, samples: int = 4000) -> dict:

@@ -37,7 +37,8 @@ class JumpResult(OptimizeResult):
 ROW_KEYS = ("hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stance_time_s",
             "status", "flags", "resim_height_m", "resim_error", "starts", "iterations",
             "solve_time_s", "best_start", "start_spread", "bang_bang_fraction",
-            "foot_travel_m", "resim_min_ground_force_n", "artefact")
+            "foot_travel_m", "resim_min_ground_force_n", "tracked_height_m", "tracked_error",
+            "feedback_energy", "check_error", "artefact")
 
 
 _PROGRAMS: dict[tuple, Transcription] = {}
@@ -101,13 +102,16 @@ class DesignSolver:
                               message="no start converged", height_m=math.nan,
                               takeoff_velocity_mps=math.nan, stance_time_s=math.nan,
                               flags="failed", resim_height_m=math.nan, resim_error=math.nan,
-                              resim_min_ground_force_n=math.nan, best_start="",
+                              resim_min_ground_force_n=math.nan, tracked_height_m=math.nan,
+                              tracked_error=math.nan, feedback_energy=math.nan,
+                              check_error=math.nan, best_start="",
                               start_spread=math.nan, bang_bang_fraction=math.nan,
                               foot_travel_m=math.nan, **base), None
         best = max(good, key=lambda r: r.objective)
         height = task.height(best.states[:, -1], p)
         spread = (max(heights.values()) - min(heights.values())) / max(height, 1e-12)
-        check = resimulate(task, self.transcription, best, p)
+        check = resimulate(task, self.transcription, best, p,
+                           self.config.solver.tracking_bandwidth)
         result = JumpResult(success=True, status=best.status, message="solved",
                             height_m=height,
                             takeoff_velocity_mps=float(task.takeoff_velocity(best.states[:, -1], p)),
@@ -116,6 +120,10 @@ class DesignSolver:
                             resim_height_m=check["resim_height"],
                             resim_error=check["resim_error"],
                             resim_min_ground_force_n=check["resim_min_ground_force"],
+                            tracked_height_m=check["tracked_height"],
+                            tracked_error=check["tracked_error"],
+                            feedback_energy=check["feedback_energy"],
+                            check_error=check["check_error"],
                             **base)
         result.update(time_series(self.transcription, best, p))
         result.update(design_flags(self.config, result))

@@ -115,7 +115,7 @@ def _best_text(sweep: SweepResult) -> str:
     if best is None:
         return "no design solved"
     text = (f"best {_ratio(best):>9s} {best['height_m']:.3f} m "
-            f"(re-simulated {best['resim_height_m']:.3f} m, {100 * best['resim_error']:.1f}% off)")
+            f"(check error {100 * best['check_error']:.1f}%)")
     n = int(sweep.table["checked_height_m"].notna().sum())
     if checked is None:
         return text + f"; no design passed the {100 * sweep.config.solver.accuracy:g}% check"

@@ -35,7 +35,7 @@ from actuopt.guard import DesignTimeout, deadline, failed_result, nonfinite_reas
 from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult
 from actuopt.store import SweepStore, design_key
 
-COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_resim_error",
+COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_check_error",
                              "checked_height_m"]
 # A batch (one task) is this many designs or more, in whole hip rows: seconds of work.
 # The split depends on the grid only, so that results do not depend on the back end
@@ -224,7 +224,7 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     mode, accuracy = config.solver.refine, config.solver.accuracy
     if mode in ("failed_checks", "all"):
         _refine(config, results, [k for k, r in results.items() if r["success"] and (
-            mode == "all" or not r["resim_error"] <= accuracy)], timeout)
+            mode == "all" or not r["check_error"] <= accuracy)], timeout)
     return results, raws, outcomes
 
 
@@ -453,7 +453,7 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
                  for number, onward in partners[target] if onward != source]
     if config.solver.refine in ("failed_checks", "all"):
         _refine(config, results, [k for k in sorted(replaced) if config.solver.refine == "all"
-                                  or not results[k]["resim_error"] <= config.solver.accuracy],
+                                  or not results[k]["check_error"] <= config.solver.accuracy],
                 timeout, backend)
 
 
@@ -518,7 +518,7 @@ def _diagnose(config: Config, results: dict, outcomes: dict):
     accuracy = config.solver.accuracy
     for key, result in results.items():
         result.setdefault("refined_height_m", math.nan)
-        result.setdefault("refined_resim_error", math.nan)
+        result.setdefault("refined_check_error", math.nan)
         result["trapped_starts"] = ""
         result["checked_height_m"] = math.nan
         if not result["success"]:
@@ -528,11 +528,11 @@ def _diagnose(config: Config, results: dict, outcomes: dict):
                           if ok and height < best * (1 - config.solver.disagreement)})
         result["trapped_starts"] = ";".join(trapped)
         kinds = ["local_optimum"] if trapped else []
-        if result["resim_error"] <= accuracy:
+        if result["check_error"] <= accuracy:
             result["checked_height_m"] = best
         else:
             kinds.append("discretization")
-            if result["refined_resim_error"] <= accuracy:
+            if result["refined_check_error"] <= accuracy:
                 result["checked_height_m"] = result["refined_height_m"]
         result["artefact"] = ";".join(kinds)
 
@@ -571,12 +571,12 @@ def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend 
             continue
         for key, height, error, seconds in done.value:
             result = results[key]
-            result["refined_height_m"], result["refined_resim_error"] = height, error
+            result["refined_height_m"], result["refined_check_error"] = height, error
             result["solve_time_s"] += seconds
 
 
 def _refine_task(config, jobs, timeout=None, progress=None) -> list:
-    """``(design, refined height, its re-simulation error, solve seconds)`` each; NaN
+    """``(design, refined height, its check error, solve seconds)`` each; NaN
     height and error for a refinement that failed."""
     solver = DesignSolver(refinement_config(config))
     out = []
@@ -589,5 +589,5 @@ def _refine_task(config, jobs, timeout=None, progress=None) -> list:
             refined = failed_result(hip, knee, _reason(exc), time.perf_counter() - started)
         ok = refined["success"]
         out.append((key, refined["height_m"] if ok else math.nan,
-                    refined["resim_error"] if ok else math.nan, refined["solve_time_s"]))
+                    refined["check_error"] if ok else math.nan, refined["solve_time_s"]))
     return out

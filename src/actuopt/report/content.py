@@ -26,7 +26,8 @@ NEXT_BEST_COUNT = 5
 # Flags that mark a design as suspicious in the plots (as in the PNG figures).
 WARNING_FLAGS = ("no_jump", "double_jump", "multimodal")
 TABLE_COLUMNS = ("hip_ratio", "knee_ratio", "height_m", "checked_height_m", "resim_height_m",
-                 "resim_error", "refined_height_m", "takeoff_velocity_mps", "stance_time_s",
+                 "resim_error", "tracked_height_m", "feedback_energy", "check_error",
+                 "refined_height_m", "takeoff_velocity_mps", "stance_time_s",
                  "bang_bang_fraction", "status", "flags", "artefact")
 
 
@@ -166,11 +167,11 @@ def answer_sentences(sweep: SweepFolder) -> list[str]:
         if top[column] != top[column]:  # NaN: the optimizer's best failed its check
             lines.append(f"The optimizer's highest design, {ratio_text(top, dof)} "
                          f"({top['height_m']:.3f} m), failed its check "
-                         f"(re-simulated {top['resim_height_m']:.3f} m).")
+                         f"(check error {100 * top['check_error']:.1f}%).")
     else:
         lines.append(f"Best design: {ratio_text(best, dof)}, {height:.3f} m by the optimizer; "
                      f"no design passed the {accuracy:g}% re-simulation check, so no height "
-                     f"here is certified (re-simulated: {best['resim_height_m']:.3f} m).")
+                     f"here is certified (check error {100 * best['check_error']:.1f}%).")
     if len(order) > 1:
         others = [f"{ratio_text(row, dof)} {row[column]:.3f} m "
                   f"({100 * (row[column] / height - 1):+.2f}%)"

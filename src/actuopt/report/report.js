@@ -128,7 +128,9 @@ function hoverText(i) {
   const ratio = DATA.dof === 1 ? `ratio ${T.hip_ratio[i]}` : `hip ${T.hip_ratio[i]}, knee ${T.knee_ratio[i]}`;
   if (!T.success[i]) return `${ratio}<br>${T.status[i]}`;
   return [ratio, `height ${fmt(T.height_m[i])} m`, `checked ${fmt(T.checked_height_m[i])} m`,
-    `re-simulated ${fmt(T.resim_height_m[i])} m (${fmt(100 * T.resim_error[i], 2)} % off)`,
+    `re-simulated ${fmt(T.resim_height_m[i])} m open loop (${fmt(100 * T.resim_error[i], 2)} % off)`,
+    `tracked ${fmt(T.tracked_height_m[i])} m, feedback ${fmt(100 * T.feedback_energy[i], 2)} % of the energy`,
+    `check error ${fmt(100 * T.check_error[i], 2)} %`,
     `takeoff ${fmt(T.takeoff_velocity_mps[i], 2)} m/s, stance ${fmt(T.stance_time_s[i])} s`,
     `flags: ${T.flags[i] || "none"}`, `artefact: ${T.artefact[i] || "none"}`, T.status[i]].join("<br>");
 }
