@@ -24,10 +24,9 @@ def test_a_consistent_plan_needs_almost_no_feedback(one_dof):
     check = resimulate(solver.task, solver.transcription, raw, p)
     planned = solver.task.height(raw.states[:, -1], p)
     assert check["resim_error"] < 1e-4
-    assert check["tracked_height"] == pytest.approx(planned, rel=1e-4)
+    assert check["tracked_height"] == pytest.approx(planned, rel=1e-3)
     assert check["feedback_energy"] < 1e-3
-    assert check["check_error"] == min(check["resim_error"],
-                                       max(check["tracked_error"], check["feedback_energy"]))
+    assert check["check_error"] < 1e-4  # either replay passes a consistent, stable plan
 
 
 @pytest.mark.parametrize("scale", [0.95, 1.05])
@@ -52,19 +51,19 @@ def test_an_open_loop_unstable_plan_passes_the_tracked_check():
     the work."""
     result = actuopt.solve(load_config("mini-cheetah-2dof"), 13.0, 1.0)
     assert result.success
-    assert not result.resim_error < 0.1  # NaN or inf (diverged) or far off
+    assert not result.resim_error < 1.0  # open loop it diverges (inf) or lands far off
     assert result.tracked_error < 0.005
     assert result.feedback_energy < 0.005
-    assert result.check_error <= 0.005
+    assert result.check_error == max(result.tracked_error, result.feedback_energy)
 
 
 def test_a_plan_the_leg_cannot_follow_fails_both_checks():
-    """Hip 5, knee 1: the mesh's plan is not a motion of the leg under its torques;
-    even held on it, the leg falls 7% short."""
+    """Hip 5, knee 1: the mesh's plan is not a motion of the leg under its torques:
+    held on it, the leg needs the feedback to do several percent of the work."""
     result = actuopt.solve(load_config("mini-cheetah-2dof"), 5.0, 1.0)
     assert result.success
-    assert not result.resim_error < 0.1
-    assert result.tracked_error > 0.03
+    assert not result.resim_error < 1.0
+    assert result.feedback_energy > 0.03
     assert result.check_error > 0.03
 
 

@@ -43,9 +43,9 @@ def test_checked_height_is_the_height_that_passed_its_check():
     sweep = run_sweep(config, [6.0, 9.0, 12.0], workers=1)
     table = sweep.table
     accuracy = config.solver.accuracy
-    assert (table["resim_error"] > accuracy).any(), "the coarse mesh should fail somewhere"
+    assert (table["check_error"] > accuracy).any(), "the coarse mesh should fail somewhere"
     for _, row in table.iterrows():
-        if row["resim_error"] <= accuracy:
+        if row["check_error"] <= accuracy:
             assert row["checked_height_m"] == row["height_m"]
             assert "discretization" not in row["artefact"]
         else:

@@ -66,9 +66,9 @@ def test_torque_rate_integral_is_the_squared_relative_torque_rate_over_time():
 def test_torque_smoothing_makes_the_folded_crouch_checkable():
     """Hip 9, knee 4.5: the leg folds flat onto the thigh's 0 deg stop. Unpriced, the
     optimizer holds it there by switching the hip torque between its limits at every
-    node, which no mesh of this size resolves: re-simulated, the jump is half as high.
-    A small price on the torque rate removes the chatter at a cost of under 1% of
-    height, and the solution passes the check."""
+    node, which no mesh of this size resolves: replayed open loop, the jump is half as
+    high. A small price on the torque rate removes the chatter at a cost of under 1% of
+    height, and the solution passes even the open-loop replay."""
     plain = load_config("mini-cheetah-2dof", overrides=["task.torque_smoothing=0"])
     smooth = load_config("mini-cheetah-2dof", overrides=["task.torque_smoothing=1e-5"])
     chattering = actuopt.solve(plain, 9.0, 4.5)

@@ -100,7 +100,7 @@ def _report_design(result):
     click.echo(f"height {result['height_m']:.4f} m (re-simulated open loop "
                f"{result['resim_height_m']:.4f} m, error {100 * result['resim_error']:.2f}%; "
                f"tracked {result['tracked_height_m']:.4f} m, feedback "
-               f"{100 * result['feedback_energy']:.2f}% of the energy; check error "
+               f"{100 * result['feedback_energy']:.2f}% of the work; check error "
                f"{100 * result['check_error']:.2f}%), stance {result['stance_time_s']:.3f} s, "
                f"flags: {result['flags'] or 'none'}")
 

@@ -155,11 +155,12 @@ class SolverConfig(_Section):
     max_iter: Annotated[int, Field(ge=1)] = 3000
     tol: Positive = 1e-8
     disagreement: Positive = 0.01  # relative spread of start heights flagged `multimodal`
-    accuracy: Positive = 0.01  # re-simulation error above which a design is a discretization artefact
+    accuracy: Positive = 0.01  # check error (simulate.py) above which a design is a discretization artefact
     # Bandwidth [rad/s] of the feedback that holds the tracked re-simulation on the plan
-    # (simulate.py). It must outrun the crouch's open-loop instability (a deviation
-    # doubles in about 7 ms at the physical leg's weak-knee designs: 100/s).
-    tracking_bandwidth: Positive = 100.0
+    # (simulate.py). It must outrun the crouch's open-loop instability: a deviation
+    # doubles in about 7 ms at the physical leg's weak-knee designs, a growth rate of
+    # 100/s, and a critically damped loop at that bandwidth would only just hold it.
+    tracking_bandwidth: Positive = 300.0
     # Which designs are re-solved on a finer mesh (an accurate transcription for backward
     # Euler): those failing the re-simulation check, only no_jump anomalies, all, none.
     refine: Literal["failed_checks", "anomalies", "all", "none"] = "failed_checks"

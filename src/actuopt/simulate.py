@@ -44,8 +44,8 @@ def _stance_integrator(dof: int, convention: str, intervals: int) -> ca.Function
     x0 = ca.MX.sym("x0", leg_model(dof, convention).n_state)
     p = ca.MX.sym("p", step.size1_in("p"))
     out = step(x0=x0, p=p)["xf"]
-    middle_end = ca.Function("step", [x0, p], [out[:, 1], out[:, 0]])
-    return middle_end.mapaccum("stance", intervals)
+    end_middle = ca.Function("step", [x0, p], [out[:, 1], out[:, 0]])
+    return end_middle.mapaccum("stance", intervals)
 
 
 @functools.lru_cache(maxsize=16)
@@ -56,8 +56,9 @@ def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Functi
     node angles and rates (a Hermite-Simpson solution's own interpolant), and the feedback
     is critically damped at ``bandwidth`` rad/s in the leg's own inertia,
     ``A u_fb = M (bandwidth**2 e + 2 bandwidth e')``, so that one bandwidth suits every gear
-    ratio. Two quadratures: the feedback's work, and the work the joint torques do counted
-    gross (a weak leg may end its stance with less energy than it started with).
+    ratio. Two quadratures: the feedback's net work (what decides the energy at takeoff, and
+    so the height), and the work of the planned torques counted gross, joint by joint
+    (a weak leg may end its stance with less energy than it started with).
     Returns (x0, per-interval parameters) -> (interval end states, work per interval).
     """
     model, n = leg_model(dof, convention), dof
@@ -84,7 +85,8 @@ def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Functi
     dae = {"x": x, "t": s,
            "p": ca.vertcat(u_start, u_end, h, plan_start, plan_end, bandwidth, mp),
            "ode": h * ca.vertcat(x[n:], model.acceleration(x, torque, mp)),
-           "quad": h * ca.vertcat(ca.dot(feedback, speed), ca.fabs(ca.dot(torque, speed)))}
+           "quad": h * ca.vertcat(ca.dot(feedback, speed),
+                                  ca.sum1(ca.fabs((torque - feedback) * speed)))}
     step = ca.integrator("tracked_interval", "cvodes", dae, 0.0, 1.0,
                          {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000})
     x0 = ca.MX.sym("x0", model.n_state)
@@ -110,7 +112,7 @@ def _relative_error(planned: float, simulated: float) -> float:
     return 0.0 if planned == 0 else math.inf
 
 
-def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float = 100.0) -> dict:
+def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float = 300.0) -> dict:
     """Check a solution by integrating the stance dynamics under its torque profile.
 
     Two replays, each with an adaptive integrator (CVODES, restarted at every mesh
@@ -139,7 +141,7 @@ def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float 
     planned = task.height(raw.states[:, -1], parameters)
     nan = float("nan")
     out = {"resim_height": nan, "resim_error": nan, "resim_min_ground_force": nan,
-           "resim_status": "ok", "tracked_height": nan, "tracked_error": nan,
+           "resim_status": "ok", "tracked_status": "ok", "tracked_height": nan, "tracked_error": nan,
            "feedback_energy": nan, "check_error": nan}
 
     per_interval = np.vstack([u_start, u_end, steps, np.repeat(mp[:, None], intervals, axis=1)])
@@ -166,17 +168,20 @@ def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float 
     try:
         ends, work = _tracking_integrator(task.dof, task.convention, intervals)(x0, per_interval)
         ends, work = np.asarray(ends), np.asarray(work).sum(axis=1)
-    except RuntimeError:
+    except RuntimeError as exc:  # the integrator gave up
+        out["tracked_status"] = str(exc).splitlines()[-1][:200]
         ends = None
     if ends is not None and np.all(np.isfinite(ends[:, -1])) and np.all(np.isfinite(work)):
         height = task.height(ends[:, -1], parameters)
-        feedback_work, gross_work = work
-        share = abs(feedback_work) / gross_work if gross_work > 0 else math.inf
+        feedback_work, planned_work = work
+        share = abs(feedback_work) / planned_work if planned_work > 0 else math.inf
         out.update(tracked_height=height, tracked_error=_relative_error(planned, height),
                    feedback_energy=float(share))
-    checks = [out["resim_error"], max(out["tracked_error"], out["feedback_energy"])]
-    finite = [c for c in checks if not math.isnan(c)]
-    out["check_error"] = min(finite) if finite else nan
+    elif ends is not None:
+        out["tracked_status"] = "non-finite state"
+    tracked = max(out["tracked_error"], out["feedback_energy"])  # both NaN or both numbers
+    known = [c for c in (out["resim_error"], tracked) if not math.isnan(c)]
+    out["check_error"] = min(known) if known else nan
     return out
 
 

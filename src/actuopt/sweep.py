@@ -7,8 +7,9 @@ flags (``no_jump``) and artefact diagnosis:
 
 * ``local_optimum``: some start converged to a worse solution of the same discrete
   problem than the one reported (the start names are listed in ``trapped_starts``);
-* ``discretization``: the re-simulated height differs from the optimizer's by more
-  than ``solver.accuracy``; the continuous-time answer differs from the discrete one.
+* ``discretization``: the design's check error (``simulate.resimulate``: open-loop or
+  tracked re-simulation) is above ``solver.accuracy``; the continuous-time answer
+  differs from the discrete one.
 
 Designs that fail the check (``solver.refine = "failed_checks"``) or are anomalous
 (``no_jump``) are re-solved on a finer mesh (``refined_height_m``, with its own check).

@@ -67,7 +67,7 @@ class LegModel:
     mass_matrix: ca.Function  # (angles, p) -> (M_aa, M_ya): angle block and foot-height row
     bias: ca.Function  # (x, p) -> (h_a, h_y): Coriolis + gravity terms
     actuation: ca.Function  # (u) -> generalized forces on the angles
-    joint_speed: ca.Function  # (x) -> motor-side joint speeds (before the gearbox)
+    joint_speed: ca.Function  # (x) -> joint speeds (joint side; the motor spins g times faster)
     com: ca.Function  # (x, p) -> (x_com, z_com, vx_com, vz_com)
     heights: ca.Function  # (angles, p) -> (knee height, hip height) above the foot
     points: ca.Function  # (angles, y, p) -> 2x3 matrix of hip, knee, foot positions

@@ -69,6 +69,9 @@ def read_sweep_folder(folder: Path) -> SweepFolder:
     for column in text_columns:
         table[column] = table[column].fillna("")
     table["success"] = ~table["status"].str.startswith("failed")
+    for column in TABLE_COLUMNS:  # a folder written by an older version lacks some
+        if column not in table:
+            table[column] = float("nan")
     summary = json.loads((folder / "summary.json").read_text())
     return SweepFolder(folder, table, summary, build_config(summary["config"]),
                        read_series(folder))

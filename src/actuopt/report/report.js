@@ -42,6 +42,11 @@ function fmt(value, digits = 3) {
   return value === null || value === undefined ? "–" : Number(value).toFixed(digits);
 }
 
+// A share (0.01) as a percentage (1.00), a missing one as a dash.
+function pct(value, digits = 2) {
+  return value === null || value === undefined ? "–" : fmt(100 * value, digits);
+}
+
 function ratioText(value) { return String(Number(Number(value).toPrecision(6))); }
 
 function joints(dof) { return dof === 1 ? ["hip"] : ["hip", "knee"]; }
@@ -128,9 +133,9 @@ function hoverText(i) {
   const ratio = DATA.dof === 1 ? `ratio ${T.hip_ratio[i]}` : `hip ${T.hip_ratio[i]}, knee ${T.knee_ratio[i]}`;
   if (!T.success[i]) return `${ratio}<br>${T.status[i]}`;
   return [ratio, `height ${fmt(T.height_m[i])} m`, `checked ${fmt(T.checked_height_m[i])} m`,
-    `re-simulated ${fmt(T.resim_height_m[i])} m open loop (${fmt(100 * T.resim_error[i], 2)} % off)`,
-    `tracked ${fmt(T.tracked_height_m[i])} m, feedback ${fmt(100 * T.feedback_energy[i], 2)} % of the energy`,
-    `check error ${fmt(100 * T.check_error[i], 2)} %`,
+    `re-simulated ${fmt(T.resim_height_m[i])} m open loop (${pct(T.resim_error[i])} % off)`,
+    `tracked ${fmt(T.tracked_height_m[i])} m, feedback ${pct(T.feedback_energy[i])} % of the work`,
+    `check error ${pct(T.check_error[i])} %`,
     `takeoff ${fmt(T.takeoff_velocity_mps[i], 2)} m/s, stance ${fmt(T.stance_time_s[i])} s`,
     `flags: ${T.flags[i] || "none"}`, `artefact: ${T.artefact[i] || "none"}`, T.status[i]].join("<br>");
 }
