@@ -15,6 +15,11 @@ from actuopt.task import TASK_PARAMETERS, JumpTask
 from actuopt.task.jump import leg_model
 
 RTOL, ATOL = 1e-10, 1e-10
+# CVODES with Adams steps and fixed-point iteration: these stance dynamics are not stiff
+# (the tracked replay's 300 rad/s feedback over a 5 ms interval neither), and a replay
+# took 40-50% less time than with the default BDF and Newton steps, to the same digits.
+CVODES_OPTIONS = {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000,
+                  "linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
 
 
 def _interval_integrator(dof: int, convention: str):
@@ -34,7 +39,7 @@ def _interval_integrator(dof: int, convention: str):
     rate = h * ca.vertcat(x[n:], model.acceleration(x, torque, mp))
     dae = {"x": x, "t": s, "p": ca.vertcat(u_start, u_end, h, mp), "ode": rate}
     return ca.integrator("interval", "cvodes", dae, 0.0, [0.5, 1.0],
-                         {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000})
+                         CVODES_OPTIONS)
 
 
 @functools.lru_cache(maxsize=16)
@@ -88,7 +93,7 @@ def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Functi
            "quad": h * ca.vertcat(ca.dot(feedback, speed),
                                   ca.sum1(ca.fabs((torque - feedback) * speed)))}
     step = ca.integrator("tracked_interval", "cvodes", dae, 0.0, 1.0,
-                         {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 100000})
+                         CVODES_OPTIONS)
     x0 = ca.MX.sym("x0", model.n_state)
     p = ca.MX.sym("p", step.size1_in("p"))
     out = step(x0=x0, p=p)
