@@ -4,9 +4,12 @@ import copy
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicHermiteSpline
 
 import actuopt
 from actuopt.config import load_config
+from actuopt.model import PARAMETERS
 from actuopt.simulate import resimulate
 from actuopt.solve import DesignSolver
 
@@ -27,6 +30,49 @@ def test_a_consistent_plan_needs_almost_no_feedback(one_dof):
     assert check["tracked_height"] == pytest.approx(planned, rel=1e-3)
     assert check["feedback_energy"] < 1e-3
     assert check["check_error"] < 1e-4  # either replay passes a consistent, stable plan
+
+
+def test_both_replays_agree_with_scipy(one_dof):
+    """The CVODES replays against SciPy's DOP853, with the plan interpolated by SciPy's
+    own cubic Hermite spline and the feedback written out here: a second path through
+    the integration, the interpolant and the feedback."""
+    solver, raw, p = one_dof
+    task, tr = solver.task, solver.transcription
+    model, mp, bandwidth = task.model, p[: len(PARAMETERS)], 300.0
+    stance = raw.stance_time
+    edges = tr.node_fractions() * stance
+    plan = CubicHermiteSpline(edges, raw.states[0], raw.states[1])
+    planned_rate = plan.derivative()
+
+    def replay(tracked):
+        x, work = raw.states[:, 0].copy(), np.zeros(2)  # feedback's, planned torque's
+        for k in range(len(edges) - 1):
+            t0, t1 = edges[k], edges[k + 1]
+            u0, u1 = tr.control_at([t0 + 1e-12, t1 - 1e-12], raw.controls, stance)[0]
+
+            def rhs(t, y):
+                torque = u0 + (t - t0) / (t1 - t0) * (u1 - u0)
+                feedback = 0.0
+                if tracked:
+                    inertia = float(model.mass_matrix(y[:1], mp)[0])
+                    feedback = inertia * (bandwidth**2 * (plan(t) - y[0])
+                                          + 2 * bandwidth * (planned_rate(t) - y[1]))
+                accel = float(model.acceleration(y[:2], torque + feedback, mp))
+                return [y[1], accel, feedback * y[1], abs(torque * y[1])]
+
+            sol = solve_ivp(rhs, (t0, t1), [*x, 0.0, 0.0], method="DOP853",
+                            rtol=1e-11, atol=1e-11)
+            x, work = sol.y[:2, -1], work + sol.y[2:, -1]
+        return x, work
+
+    check = resimulate(task, tr, raw, p, bandwidth)
+    open_loop, _ = replay(tracked=False)
+    assert check["resim_height"] == pytest.approx(task.height(open_loop, p), rel=1e-7)
+    held, (feedback_work, planned_work) = replay(tracked=True)
+    assert check["tracked_height"] == pytest.approx(task.height(held, p), rel=1e-7)
+    # The feedback's work is tiny (a consistent plan), yet its size agrees to a few digits.
+    assert 0 < abs(feedback_work) / planned_work < 1e-3
+    assert abs(feedback_work) / planned_work == pytest.approx(check["feedback_energy"], rel=1e-3)
 
 
 @pytest.mark.parametrize("scale", [0.95, 1.05])
@@ -58,9 +104,11 @@ def test_an_open_loop_unstable_plan_passes_the_tracked_check():
 
 
 def test_a_plan_the_leg_cannot_follow_fails_both_checks():
-    """Hip 5, knee 1: the mesh's plan is not a motion of the leg under its torques:
-    held on it, the leg needs the feedback to do several percent of the work."""
-    result = actuopt.solve(load_config("mini-cheetah-2dof"), 5.0, 1.0)
+    """Hip 5, knee 1 on 40 intervals (the preset has 60 for this reason): the mesh's plan
+    is not a motion of the leg under its torques: held on it, the leg needs the feedback
+    to do several percent of the work."""
+    result = actuopt.solve(load_config("mini-cheetah-2dof", overrides=["task.intervals=40"]),
+                           5.0, 1.0)
     assert result.success
     assert not result.resim_error < 1.0
     assert result.feedback_energy > 0.03

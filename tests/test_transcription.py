@@ -69,8 +69,9 @@ def test_torque_smoothing_makes_the_folded_crouch_checkable():
     node, which no mesh of this size resolves: replayed open loop, the jump is half as
     high. A small price on the torque rate removes the chatter at a cost of under 1% of
     height, and the solution passes even the open-loop replay."""
-    plain = load_config("mini-cheetah-2dof", overrides=["task.torque_smoothing=0"])
-    smooth = load_config("mini-cheetah-2dof", overrides=["task.torque_smoothing=1e-5"])
+    mesh = "task.intervals=40"  # the mesh of the measurement (README)
+    plain = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=0"])
+    smooth = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=1e-5"])
     chattering = actuopt.solve(plain, 9.0, 4.5)
     smoothed = actuopt.solve(smooth, 9.0, 4.5)
     assert chattering.resim_error > 0.1
