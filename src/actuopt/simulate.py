@@ -117,7 +117,8 @@ def _relative_error(planned: float, simulated: float) -> float:
     return 0.0 if planned == 0 else math.inf
 
 
-def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float = 300.0) -> dict:
+def resimulate(task: JumpTask, transcription, raw, parameters,
+               bandwidth: float | None = None) -> dict:
     """Check a solution by integrating the stance dynamics under its torque profile.
 
     Two replays, each with an adaptive integrator (CVODES, restarted at every mesh
@@ -136,57 +137,78 @@ def resimulate(task: JumpTask, transcription, raw, parameters, bandwidth: float 
 
     ``check_error`` is what the sweep's accuracy bound applies to: the open-loop error,
     or, if smaller, the larger of the tracked height error and the feedback's share of
-    the work.
+    the work. ``bandwidth`` [rad/s] defaults to the task's ``solver.tracking_bandwidth``.
     """
-    model, mp = task.model, np.asarray(parameters[: len(PARAMETERS)], float)
+    if bandwidth is None:
+        bandwidth = task.config.solver.tracking_bandwidth
+    mp = np.asarray(parameters[: len(PARAMETERS)], float)
     edges, u_start, u_end = _torque_profile(transcription, raw)
     intervals = len(edges) - 1
-    steps = np.diff(edges)[None, :]
+    # Per-interval inputs both replays share: the torque at the ends, the length, the model.
+    profile = [u_start, u_end, np.diff(edges)[None, :]]
+    model_columns = np.repeat(mp[:, None], intervals, axis=1)
     x0 = np.asarray(raw.states[:, 0], float)
     planned = task.height(raw.states[:, -1], parameters)
-    nan = float("nan")
-    out = {"resim_height": nan, "resim_error": nan, "resim_min_ground_force": nan,
-           "resim_status": "ok", "tracked_status": "ok", "tracked_height": nan, "tracked_error": nan,
-           "feedback_energy": nan, "check_error": nan}
-
-    per_interval = np.vstack([u_start, u_end, steps, np.repeat(mp[:, None], intervals, axis=1)])
-    try:
-        ends, middles = _stance_integrator(task.dof, task.convention, intervals)(x0, per_interval)
-        ends, middles = np.asarray(ends), np.asarray(middles)
-    except RuntimeError as exc:  # the integrator gave up (e.g. a diverging state)
-        out["resim_status"] = str(exc).splitlines()[-1][:200]
-    else:
-        if np.all(np.isfinite(ends[:, -1])):
-            force = model.ground_force.map(2 * intervals)
-            forces = np.asarray(force(np.hstack([ends, middles]),
-                                      np.hstack([u_end, 0.5 * (u_start + u_end)]), mp)).ravel()
-            height = task.height(ends[:, -1], parameters)
-            out.update(resim_height=height, resim_error=_relative_error(planned, height),
-                       resim_min_ground_force=float(forces.min()), resim_final_state=ends[:, -1])
-        else:
-            out["resim_status"] = "non-finite state"
-
+    out = _open_loop(task, x0, profile, model_columns, planned, parameters)
     plan = np.asarray(raw.states, float)
-    per_interval = np.vstack([u_start, u_end, steps, plan[:, :-1], plan[:, 1:],
-                              np.full((1, intervals), float(bandwidth)),
-                              np.repeat(mp[:, None], intervals, axis=1)])
-    try:
-        ends, work = _tracking_integrator(task.dof, task.convention, intervals)(x0, per_interval)
-        ends, work = np.asarray(ends), np.asarray(work).sum(axis=1)
-    except RuntimeError as exc:  # the integrator gave up
-        out["tracked_status"] = str(exc).splitlines()[-1][:200]
-        ends = None
-    if ends is not None and np.all(np.isfinite(ends[:, -1])) and np.all(np.isfinite(work)):
-        height = task.height(ends[:, -1], parameters)
-        feedback_work, planned_work = work
-        share = abs(feedback_work) / planned_work if planned_work > 0 else math.inf
-        out.update(tracked_height=height, tracked_error=_relative_error(planned, height),
-                   feedback_energy=float(share))
-    elif ends is not None:
-        out["tracked_status"] = "non-finite state"
+    out.update(_tracked(task, x0, profile + [plan[:, :-1], plan[:, 1:],
+                                             np.full((1, intervals), float(bandwidth))],
+                        model_columns, planned, parameters))
     tracked = max(out["tracked_error"], out["feedback_energy"])  # both NaN or both numbers
     known = [c for c in (out["resim_error"], tracked) if not math.isnan(c)]
-    out["check_error"] = min(known) if known else nan
+    out["check_error"] = min(known) if known else math.nan
+    return out
+
+
+def _gave_up(exc: RuntimeError) -> str:
+    """The integrator's reason for giving up (e.g. a diverging state), one short line."""
+    return str(exc).splitlines()[-1][:200]
+
+
+def _open_loop(task, x0, profile, model_columns, planned, parameters) -> dict:
+    nan = math.nan
+    out = {"resim_height": nan, "resim_error": nan, "resim_min_ground_force": nan,
+           "resim_status": "ok"}
+    u_start, u_end, _ = profile
+    intervals = model_columns.shape[1]
+    integrate = _stance_integrator(task.dof, task.convention, intervals)
+    try:
+        ends, middles = (np.asarray(v) for v in integrate(x0, np.vstack(profile + [model_columns])))
+    except RuntimeError as exc:
+        out["resim_status"] = _gave_up(exc)
+        return out
+    if not np.all(np.isfinite(ends[:, -1])):
+        out["resim_status"] = "non-finite state"
+        return out
+    force = task.model.ground_force.map(2 * intervals)
+    forces = np.asarray(force(np.hstack([ends, middles]),
+                              np.hstack([u_end, 0.5 * (u_start + u_end)]),
+                              model_columns[:, 0])).ravel()
+    height = task.height(ends[:, -1], parameters)
+    out.update(resim_height=height, resim_error=_relative_error(planned, height),
+               resim_min_ground_force=float(forces.min()), resim_final_state=ends[:, -1])
+    return out
+
+
+def _tracked(task, x0, inputs, model_columns, planned, parameters) -> dict:
+    nan = math.nan
+    out = {"tracked_status": "ok", "tracked_height": nan, "tracked_error": nan,
+           "feedback_energy": nan}
+    integrate = _tracking_integrator(task.dof, task.convention, model_columns.shape[1])
+    try:
+        ends, work = integrate(x0, np.vstack(inputs + [model_columns]))
+    except RuntimeError as exc:
+        out["tracked_status"] = _gave_up(exc)
+        return out
+    ends, work = np.asarray(ends), np.asarray(work).sum(axis=1)
+    if not (np.all(np.isfinite(ends[:, -1])) and np.all(np.isfinite(work))):
+        out["tracked_status"] = "non-finite state"
+        return out
+    height = task.height(ends[:, -1], parameters)
+    feedback_work, planned_work = work
+    share = abs(feedback_work) / planned_work if planned_work > 0 else math.inf
+    out.update(tracked_height=height, tracked_error=_relative_error(planned, height),
+               feedback_energy=float(share))
     return out
 
 

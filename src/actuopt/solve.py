@@ -110,8 +110,7 @@ class DesignSolver:
         best = max(good, key=lambda r: r.objective)
         height = task.height(best.states[:, -1], p)
         spread = (max(heights.values()) - min(heights.values())) / max(height, 1e-12)
-        check = resimulate(task, self.transcription, best, p,
-                           self.config.solver.tracking_bandwidth)
+        check = resimulate(task, self.transcription, best, p)
         result = JumpResult(success=True, status=best.status, message="solved",
                             height_m=height,
                             takeoff_velocity_mps=float(task.takeoff_velocity(best.states[:, -1], p)),
