@@ -32,7 +32,7 @@ def run(*args, cwd=None):
     (["sweep", "--preset", "seed-1dof", "--hip", "1:5:0"], "STEP must be positive"),
     (["sweep", "--preset", "seed-2dof", "--hip", "1:5:1"], "needs --knee"),
     (["sweep", "--preset", "seed-1dof", "--set", 'solver.multistart="often"', "--hip", "5"],
-     "solver.multistart: Input should be 'chains' or 'every_design'"),
+     "solver.multistart: Input should be 'chains', 'every_design' or 'lattice'"),
     (["sweep", "--preset", "seed-1dof", "--set", "solver.warm_start_barrier=0", "--hip", "5"],
      "solver.warm_start_barrier: Input should be greater than 0"),
     (["solve", "--preset", "seed-1dof", "--set", "leg.shank_length=0.3", "--hip", "5"],

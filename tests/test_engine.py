@@ -140,9 +140,9 @@ def test_a_larger_grid_extends_the_store(tmp_path):
     calls = []
     original = DesignSolver.assess
 
-    def counted(self, hip, knee, runs):
+    def counted(self, hip, knee, runs, **options):
         calls.append(hip)
-        return original(self, hip, knee, runs)
+        return original(self, hip, knee, runs, **options)
 
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(DesignSolver, "assess", counted)
@@ -216,10 +216,10 @@ def test_a_batch_that_kills_its_worker_fails_alone(tmp_path, monkeypatch):
     hips = np.arange(4.0, 14.0, 0.5)  # 20 designs: rows 0-7, 8-15, 16-19
     assess = DesignSolver.assess
 
-    def crash_at_9_5(self, hip, knee, runs):
+    def crash_at_9_5(self, hip, knee, runs, **options):
         if hip == 9.5:  # in rows 8-15; the forked workers inherit the patch
             os._exit(3)
-        return assess(self, hip, knee, runs)
+        return assess(self, hip, knee, runs, **options)
 
     monkeypatch.setattr(DesignSolver, "assess", crash_at_9_5)
     store = SweepStore.open_for(tmp_path, FAST_CONFIG)
@@ -374,12 +374,12 @@ def test_bad_scheduler_is_one_line_and_exit_2(tmp_path, address, message):
 def test_raising_hanging_and_non_finite_designs_fail_with_their_reason(monkeypatch):
     assess = DesignSolver.assess
 
-    def broken_assess(self, hip, knee, runs):
+    def broken_assess(self, hip, knee, runs, **options):
         if hip == 6.0:
             raise RuntimeError("injected failure\nsecond line")
         if hip == 8.0:
             time.sleep(30)
-        result, raw = assess(self, hip, knee, runs)
+        result, raw = assess(self, hip, knee, runs, **options)
         if hip == 10.0:
             result["height_m"] = math.inf
         return result, raw

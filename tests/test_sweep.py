@@ -8,6 +8,7 @@ import pytest
 import actuopt
 from actuopt.config import load_config
 from actuopt.errors import ConfigError
+from actuopt.solve import DesignSolver
 from actuopt.sweep import parse_range, refinement_config, run_sweep
 
 
@@ -107,6 +108,43 @@ def test_continuation_counts_its_starts():
     assert list(chained["starts"]) == [2, 1, 1]
     assert chained["iterations"][1:].sum() < table["iterations"][1:].sum()
     assert np.allclose(chained["height_m"], table["height_m"], rtol=1e-4)
+
+
+def _cold_started(monkeypatch, config, hips, **options):
+    """The sweep's table and the hip ratios where it solved its starts cold."""
+    cold = []
+    attempts = DesignSolver.attempts
+
+    def recorded(self, hip, knee=None, warm=(), kinds=None):
+        cold.append(float(hip))
+        return attempts(self, hip, knee, warm, kinds)
+
+    monkeypatch.setattr(DesignSolver, "attempts", recorded)
+    return run_sweep(config, hips, workers=1, **options).table, sorted(cold)
+
+
+def test_lattice_solves_cold_at_its_grid_points_only(monkeypatch):
+    lattice = load_config("mini-cheetah-1dof", overrides=['solver.multistart="lattice"'])
+    hips = [6.0, 7.0, 8.0, 9.0, 10.0, 11.0]
+    # Blocks of three: the lattice is the grid's (every second hip from the first), not
+    # the block's; the first design of the second block (9) has nothing to continue from.
+    table, cold = _cold_started(monkeypatch, lattice, hips, batch_designs=3)
+    assert cold == [6.0, 8.0, 9.0, 10.0]
+    assert list(table["starts"] >= 2) == [True, False, True, True, True, False]
+    every = run_sweep(load_config("mini-cheetah-1dof", overrides=[
+        'solver.multistart="every_design"']), hips, workers=1, batch_designs=3).table
+    assert np.allclose(table["height_m"], every["height_m"], rtol=1e-4)
+
+
+def test_lattice_goes_on_solving_cold_next_to_a_multimodal_design(monkeypatch):
+    # At this tolerance the starts at 8 disagree (by about 1e-7) and those at 6 do not.
+    config = load_config("mini-cheetah-1dof", overrides=[
+        'solver.multistart="lattice"', "solver.disagreement=1e-9"])
+    table, cold = _cold_started(monkeypatch, config, [6.0, 7.0, 8.0, 9.0])
+    spread = dict(zip(table["hip_ratio"], table["start_spread"]))
+    assert spread[6.0] < 1e-9 < spread[8.0]
+    # 9 follows 8 (forward pass), and 7 precedes it (backward pass): both start cold.
+    assert cold == [6.0, 7.0, 8.0, 9.0]  # at the default tolerance: [6.0, 8.0]
 
 
 def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():

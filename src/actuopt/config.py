@@ -166,8 +166,12 @@ class SolverConfig(_Section):
     refine: Literal["failed_checks", "anomalies", "all", "none"] = "failed_checks"
     # "chains": every start is solved cold at the first design of each grid row and then
     # continued warm along the row (chains reaching the same solution are merged);
-    # "every_design": every start is solved cold at every design (slow; the core's way).
-    multistart: Literal["chains", "every_design"] = "chains"
+    # "every_design": every start is solved cold at every design (slow; the core's way);
+    # "lattice": every start is solved cold at every lattice_stride-th design along both
+    # grid axes (and wherever continuation has nothing to start from), the designs in
+    # between by continuation from their neighbours only.
+    multistart: Literal["chains", "every_design", "lattice"] = "chains"
+    lattice_stride: Annotated[int, Field(ge=2)] = 2
     # Warm starts (continuation) reuse the neighbour's multipliers and begin with a small
     # barrier parameter; a failed warm start is retried cold.
     warm_start: bool = True

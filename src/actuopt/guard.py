@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from actuopt.solve import JumpResult
+from actuopt.solve import UNCHECKED, JumpResult
 
 # After the deadline the alarm repeats at this period. CasADi turns an exception raised
 # inside an Ipopt solve into a stop of that solve ("NonIpopt_Exception_Thrown") and
@@ -81,9 +81,7 @@ def failed_result(hip, knee, reason: str, solve_time: float = 0.0) -> JumpResult
     return JumpResult(success=False, status=f"failed: {reason}", message=reason,
                       hip_ratio=float(hip), knee_ratio=nan if knee is None else float(knee),
                       height_m=nan, takeoff_velocity_mps=nan, stance_time_s=nan,
-                      flags="failed", resim_height_m=nan, resim_error=nan,
-                      resim_min_ground_force_n=nan, tracked_height_m=nan, tracked_error=nan,
-                      feedback_energy=nan, check_error=nan, best_start="", start_spread=nan,
+                      flags="failed", **UNCHECKED, best_start="", start_spread=nan,
                       bang_bang_fraction=nan, foot_travel_m=nan, starts=0, iterations=0,
                       solve_time_s=float(solve_time), start_heights={}, artefact="",
                       error=reason)

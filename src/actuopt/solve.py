@@ -83,8 +83,10 @@ class DesignSolver:
         result["solve_time_s"] = time.perf_counter() - started
         return result, best
 
-    def assess(self, hip, knee, runs: list[RawSolution]) -> tuple[JumpResult, RawSolution | None]:
-        """Pick the best successful run and build its checked result."""
+    def assess(self, hip, knee, runs: list[RawSolution], check: bool = True
+               ) -> tuple[JumpResult, RawSolution | None]:
+        """Pick the best successful run and build its result, checked unless ``check``
+        is False (a sweep checks each design once, when its solution is final)."""
         task = self.task
         knee_ratio = knee if task.dof == 2 else float("nan")
         p = task.parameters(hip, knee)
@@ -95,38 +97,45 @@ class DesignSolver:
         base = dict(hip_ratio=float(hip), knee_ratio=float(knee_ratio), starts=len(runs),
                     iterations=int(sum(max(r.iterations, 0) for r in runs)),
                     solve_time_s=float(sum(r.solve_time for r in runs)),
-                    start_heights=heights, artefact="")
+                    start_heights=heights, artefact="", **UNCHECKED)
         if not good:
             statuses = sorted({r.status for r in runs})
             return JumpResult(success=False, status="failed: " + ", ".join(statuses),
                               message="no start converged", height_m=math.nan,
                               takeoff_velocity_mps=math.nan, stance_time_s=math.nan,
-                              flags="failed", resim_height_m=math.nan, resim_error=math.nan,
-                              resim_min_ground_force_n=math.nan, tracked_height_m=math.nan,
-                              tracked_error=math.nan, feedback_energy=math.nan,
-                              check_error=math.nan, best_start="",
+                              flags="failed", best_start="",
                               start_spread=math.nan, bang_bang_fraction=math.nan,
                               foot_travel_m=math.nan, **base), None
         best = max(good, key=lambda r: r.objective)
         height = task.height(best.states[:, -1], p)
         spread = (max(heights.values()) - min(heights.values())) / max(height, 1e-12)
-        check = resimulate(task, self.transcription, best, p)
         result = JumpResult(success=True, status=best.status, message="solved",
                             height_m=height,
                             takeoff_velocity_mps=float(task.takeoff_velocity(best.states[:, -1], p)),
                             stance_time_s=best.stance_time, best_start=best.start,
-                            start_spread=float(spread),
-                            resim_height_m=check["resim_height"],
-                            resim_error=check["resim_error"],
-                            resim_min_ground_force_n=check["resim_min_ground_force"],
-                            tracked_height_m=check["tracked_height"],
-                            tracked_error=check["tracked_error"],
-                            feedback_energy=check["feedback_energy"],
-                            check_error=check["check_error"],
-                            **base)
+                            start_spread=float(spread), **base)
         result.update(time_series(self.transcription, best, p))
         result.update(design_flags(self.config, result))
+        if check:
+            self.check(result, best)
         return result, best
+
+    def check(self, result: JumpResult, raw: RawSolution) -> JumpResult:
+        """Re-simulate a successful result's solution (both replays) and record the
+        check's fields in ``result``."""
+        knee = None if self.task.dof == 1 else result["knee_ratio"]
+        check = resimulate(self.task, self.transcription, raw,
+                           self.task.parameters(result["hip_ratio"], knee))
+        result.update({field: check[name] for field, name in CHECK_FIELDS.items()})
+        return result
+
+
+# Result field -> the key of simulate.resimulate's answer it comes from.
+CHECK_FIELDS = {"resim_height_m": "resim_height", "resim_error": "resim_error",
+                "resim_min_ground_force_n": "resim_min_ground_force",
+                "tracked_height_m": "tracked_height", "tracked_error": "tracked_error",
+                "feedback_energy": "feedback_energy", "check_error": "check_error"}
+UNCHECKED = dict.fromkeys(CHECK_FIELDS, math.nan)
 
 
 def time_series(tr: Transcription, raw: RawSolution, p) -> dict:

@@ -109,8 +109,8 @@ def _neighbours(i, j, n_hip, n_knee, direction):
             yield a, b
 
 
-def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, total=None,
-                 timeout=None):
+def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, offset=0,
+                 total=None, timeout=None):
     """Forward and backward continuation passes over one block of grid rows.
 
     ``solver.multistart = "chains"``: each configured start is a continuation chain.
@@ -120,12 +120,17 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     own basin across the grid at the price of a warm solve. Chains that reach the same
     solution are merged: the solver is deterministic, so their futures are identical.
     A chain whose solve fails restarts cold. ``"every_design"`` solves every start
-    cold at every design. Both add continuation from the best neighbours, forward and
+    cold at every design. ``"lattice"`` solves every start cold at the designs whose
+    grid indices (hip row ``first_row + i``, knee column ``j``) are both multiples of
+    ``solver.lattice_stride``, and at a design with no solved neighbour to continue
+    from or whose continuation starts all failed. All add continuation from the best
+    neighbours, forward and
     then backward; the backward pass skips a neighbour whose best solution was
-    continued from this design (its basin is known here already).
+    continued from this design (its basin is known here already). Each design's final
+    solution is then re-simulated, once.
 
-    A design that raises, runs past ``timeout`` seconds (both passes together) or
-    returns non-finite numbers is recorded as failed with its reason.
+    A design that raises, runs past ``timeout`` seconds (both passes and its check
+    together) or returns non-finite numbers is recorded as failed with its reason.
     """
     solver = DesignSolver(config)
     shape = (len(hips), len(knee_values))
@@ -135,6 +140,8 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     parents: dict[int, tuple] = {}
     continuation = config.solver.continuation
     every_design = config.solver.multistart == "every_design"
+    lattice = config.solver.multistart == "lattice"
+    stride = config.solver.lattice_stride
     total = total or shape[0] * shape[1]
 
     def warm_solve(p, raw, origin, name="continuation"):
@@ -142,7 +149,28 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
         parents[id(run)] = (origin, run)
         return run
 
+    cold_started = set()
+
+    def next_to_multimodal(warm):
+        """Whether a neighbour's own starts disagreed: a multimodal region, where the
+        cold starts go on from design to design."""
+        return any(results[key]["start_spread"] > config.solver.disagreement for key, _ in warm)
+
+    def lattice_runs(i, j, p, warm):
+        cold = not warm or ((first_row + i) % stride == 0 and j % stride == 0) \
+            or next_to_multimodal(warm)
+        if cold:
+            cold_started.add((i, j))
+        runs = solver.attempts(hips[i], knee_values[j]) if cold else []
+        runs += [warm_solve(p, raw, key) for key, raw in warm]
+        if not any(r.success for r in runs) and not cold:  # no continuation held: start afresh
+            cold_started.add((i, j))
+            runs += solver.attempts(hips[i], knee_values[j])
+        return runs
+
     def forward_runs(i, j, p, warm):
+        if lattice:
+            return lattice_runs(i, j, p, warm)
         # The chain runs along each row; a 1D grid is one row along the hip ratio.
         previous_key = (i, j - 1) if j > 0 else (i - 1, j) if shape[1] == 1 else None
         previous = chains.get(previous_key)
@@ -185,21 +213,33 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
             # continuing back from it is skipped.
             attempt = [warm_solve(p, raw, key) for key, raw in warm
                        if not _descends_from(runs.get(key, []), raw, (i, j), parents)]
+            if lattice and (i, j) not in cold_started and next_to_multimodal(warm):
+                cold_started.add((i, j))
+                attempt += solver.attempts(hip, knee)
         runs[(i, j)] = runs.get((i, j), []) + attempt
         t0 = time.perf_counter()
-        result, raw = solver.assess(hip, knee, runs[(i, j)])
+        # Checked once, below, when both passes are done: a check of a solution that a
+        # later pass improves on would be thrown away.
+        result, raw = solver.assess(hip, knee, runs[(i, j)], check=False)
         result["solve_time_s"] = sum(r.solve_time for r in runs[(i, j)]) + time.perf_counter() - t0
         results[(i, j)], raws[(i, j)] = result, raw
 
+    def check_at(i, j):
+        result = results[(i, j)]
+        if result["success"]:
+            t0 = time.perf_counter()
+            solver.check(result, raws[(i, j)])
+            result["solve_time_s"] += time.perf_counter() - t0
+
     spent = {}
 
-    def guarded_solve_at(i, j, direction):
+    def guarded(step, i, j, *args):
         if (i, j) in spent and "error" in results[(i, j)]:
             return  # failed already: not worth another timeout
         started = time.perf_counter()
         try:
             with deadline(timeout and max(timeout - spent.get((i, j), 0.0), 1e-3)):
-                solve_at(i, j, direction)
+                step(i, j, *args)
             reason = nonfinite_reason(results[(i, j)])
         except (DesignTimeout, Exception) as exc:
             reason = _reason(exc)
@@ -212,14 +252,17 @@ def _solve_block(config: Config, hips, knee_values, progress=None, offset=0, tot
     done = offset
     for i in range(shape[0]):
         for j in range(shape[1]):
-            guarded_solve_at(i, j, +1)
+            guarded(solve_at, i, j, +1)
             done += 1
             if progress:
                 progress(done, total, results[(i, j)])
     if continuation and shape[0] * shape[1] > 1:
         for i in reversed(range(shape[0])):
             for j in reversed(range(shape[1])):
-                guarded_solve_at(i, j, -1)
+                guarded(solve_at, i, j, -1)
+    for i in range(shape[0]):
+        for j in range(shape[1]):
+            guarded(check_at, i, j)
     outcomes = {key: [(r.start, r.success, _height(solver, results[key], r)) for r in attempt]
                 for key, attempt in runs.items()}
     mode, accuracy = config.solver.refine, config.solver.accuracy
@@ -324,7 +367,8 @@ def run_sweep(config: Config, hips, knees=None,
         monitor.started(total=len(keys), stored=len(results), batches=len(todo),
                         failed=sum(not r["success"] for r in results.values()),
                         backend=backend.description)
-    tasks = [Task(_batch_id(rows), (config, hips[rows], knee_values)) for rows in todo]
+    tasks = [Task(_batch_id(rows), (config, hips[rows], knee_values, int(rows[0])))
+             for rows in todo]
     rows_of = {task.id: rows for task, rows in zip(tasks, todo)}
     solve_batch = functools.partial(_solve_block, timeout=timeout)
     done = len(results)
