@@ -117,6 +117,16 @@ def test_other_configuration_is_refused_unless_forced(tmp_path):
     assert stored_count(out) == 2
 
 
+def test_the_lattice_stride_counts_in_the_fingerprint_only_for_a_lattice():
+    def fingerprint(*overrides):
+        return load_config("mini-cheetah-1dof", overrides=list(overrides)).fingerprint()
+
+    assert fingerprint("solver.lattice_stride=3") == fingerprint()  # every_design: no effect
+    lattice = 'solver.multistart="lattice"'
+    assert fingerprint(lattice, "solver.lattice_stride=3") != fingerprint(lattice)
+    assert fingerprint(lattice) != fingerprint()
+
+
 def test_a_damaged_store_is_refused_unless_forced(tmp_path):
     (tmp_path / STORE_NAME).write_bytes(b"not a database" * 100)
     with pytest.raises(ActuoptError, match="is not a sweep store .*use --force"):

@@ -72,6 +72,26 @@ def test_parallel_batches_equal_one_process(batch_designs):
     assert list(one["starts"]) == list(two["starts"])
 
 
+def test_lattice_on_a_2dof_grid_is_the_grids_and_needs_no_particular_worker_count(monkeypatch):
+    config = load_config("mini-cheetah-2dof", overrides=[
+        "task.intervals=16", 'solver.refine="none"', 'solver.multistart="lattice"'])
+    grid = [6.0, 8.0, 10.0]
+    cold = []
+    attempts = DesignSolver.attempts
+
+    def recorded(self, hip, knee=None, warm=(), kinds=None):
+        cold.append((float(hip), float(knee)))
+        return attempts(self, hip, knee, warm, kinds)
+
+    monkeypatch.setattr(DesignSolver, "attempts", recorded)
+    one = run_sweep(config, grid, grid, workers=1, batch_designs=3).table  # a batch a row
+    # The lattice (even hip row and knee column), and the first design of the odd row.
+    assert {(6.0, 6.0), (6.0, 10.0), (10.0, 6.0), (10.0, 10.0), (8.0, 6.0)} <= set(cold)
+    two = run_sweep(config, grid, grid, workers=2, batch_designs=3).table
+    assert list(one["height_m"]) == list(two["height_m"])
+    assert list(one["starts"]) == list(two["starts"])
+
+
 def test_lost_edge_tasks_leave_the_batches_results():
     """An edge task lost with its worker adds no start; the sweep still completes."""
     from actuopt.execution import LocalBackend, TaskDone
@@ -137,14 +157,21 @@ def test_lattice_solves_cold_at_its_grid_points_only(monkeypatch):
 
 
 def test_lattice_goes_on_solving_cold_next_to_a_multimodal_design(monkeypatch):
-    # At this tolerance the starts at 8 disagree (by about 1e-7) and those at 6 do not.
-    config = load_config("mini-cheetah-1dof", overrides=[
-        'solver.multistart="lattice"', "solver.disagreement=1e-9"])
-    table, cold = _cold_started(monkeypatch, config, [6.0, 7.0, 8.0, 9.0])
-    spread = dict(zip(table["hip_ratio"], table["start_spread"]))
-    assert spread[6.0] < 1e-9 < spread[8.0]
-    # 9 follows 8 (forward pass), and 7 precedes it (backward pass): both start cold.
-    assert cold == [6.0, 7.0, 8.0, 9.0]  # at the default tolerance: [6.0, 8.0]
+    assess = DesignSolver.assess
+
+    def disagreeing_at_8(self, hip, knee, runs, **options):
+        result, raw = assess(self, hip, knee, runs, **options)
+        if hip == 8.0:  # as if its starts had found two optima 50% apart
+            result["start_spread"] = 0.5
+        return result, raw
+
+    monkeypatch.setattr(DesignSolver, "assess", disagreeing_at_8)
+    config = load_config("mini-cheetah-1dof", overrides=['solver.multistart="lattice"'])
+    table, cold = _cold_started(monkeypatch, config, [6.0, 7.0, 8.0, 9.0, 10.0, 11.0])
+    # 9 follows 8 (forward pass) and 7 precedes it (backward pass): both start cold; 11,
+    # off the lattice and next to no disagreement, does not.
+    assert cold == [6.0, 7.0, 8.0, 9.0, 10.0]
+    assert table["success"].all()
 
 
 def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():

@@ -154,7 +154,9 @@ class SolverConfig(_Section):
     continuation: bool = True
     max_iter: Annotated[int, Field(ge=1)] = 3000
     tol: Positive = 1e-8
-    disagreement: Positive = 0.01  # relative spread of start heights flagged `multimodal`
+    # Relative spread of start heights flagged `multimodal` (and, with the lattice, where
+    # cold starts spread to the neighbours).
+    disagreement: Positive = 0.01
     accuracy: Positive = 0.01  # check error (simulate.py) above which a design is a discretization artefact
     # Bandwidth [rad/s] of the feedback that holds the tracked re-simulation on the plan
     # (simulate.py). It must outrun the crouch's open-loop instability: a deviation
@@ -168,8 +170,9 @@ class SolverConfig(_Section):
     # continued warm along the row (chains reaching the same solution are merged);
     # "every_design": every start is solved cold at every design (slow; the core's way);
     # "lattice": every start is solved cold at every lattice_stride-th design along both
-    # grid axes (and wherever continuation has nothing to start from), the designs in
-    # between by continuation from their neighbours only.
+    # grid axes, next to a design whose starts disagree by more than `disagreement`, and
+    # wherever continuation has nothing to start from or fails; the designs in between
+    # by continuation from their neighbours only.
     multistart: Literal["chains", "every_design", "lattice"] = "chains"
     lattice_stride: Annotated[int, Field(ge=2)] = 2
     # Warm starts (continuation) reuse the neighbour's multipliers and begin with a small
@@ -207,7 +210,12 @@ class Config(_Section):
 
     def fingerprint(self) -> str:
         """Stable hash of the resolved configuration."""
-        text = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        data = self.model_dump(mode="json")
+        if data["solver"]["multistart"] != "lattice":
+            # A setting without effect is not part of it, so that sweeps stored before
+            # the lattice existed still resume.
+            del data["solver"]["lattice_stride"]
+        text = json.dumps(data, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -122,9 +122,10 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
     A chain whose solve fails restarts cold. ``"every_design"`` solves every start
     cold at every design. ``"lattice"`` solves every start cold at the designs whose
     grid indices (hip row ``first_row + i``, knee column ``j``) are both multiples of
-    ``solver.lattice_stride``, and at a design with no solved neighbour to continue
-    from or whose continuation starts all failed. All add continuation from the best
-    neighbours, forward and
+    ``solver.lattice_stride``, next to a design of this block whose starts disagreed
+    by more than ``solver.disagreement`` (in either pass), and at a design with no
+    solved neighbour to continue from or whose continuation starts all failed. All add
+    continuation from the best neighbours, forward and
     then backward; the backward pass skips a neighbour whose best solution was
     continued from this design (its basin is known here already). Each design's final
     solution is then re-simulated, once.
@@ -163,7 +164,7 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
             cold_started.add((i, j))
         runs = solver.attempts(hips[i], knee_values[j]) if cold else []
         runs += [warm_solve(p, raw, key) for key, raw in warm]
-        if not any(r.success for r in runs) and not cold:  # no continuation held: start afresh
+        if not any(_usable(r) for r in runs) and not cold:  # no continuation held: start afresh
             cold_started.add((i, j))
             runs += solver.attempts(hips[i], knee_values[j])
         return runs
@@ -270,6 +271,11 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
         _refine(config, results, [k for k, r in results.items() if r["success"] and (
             mode == "all" or not r["check_error"] <= accuracy)], timeout)
     return results, raws, outcomes
+
+
+def _usable(run) -> bool:
+    """Whether a run counts as solved (as :meth:`DesignSolver.assess` counts it)."""
+    return run.success and bool(np.all(np.isfinite(run.states)))
 
 
 def _descends_from(runs_at_design, best, origin, parents: dict) -> bool:
