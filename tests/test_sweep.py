@@ -8,7 +8,7 @@ import pytest
 import actuopt
 from actuopt.config import load_config
 from actuopt.errors import ConfigError
-from actuopt.solve import DesignSolver
+from actuopt.solve import DesignSolver, start_spread
 from actuopt.sweep import parse_range, refinement_config, run_sweep
 
 
@@ -172,6 +172,20 @@ def test_lattice_goes_on_solving_cold_next_to_a_multimodal_design(monkeypatch):
     # off the lattice and next to no disagreement, does not.
     assert cold == [6.0, 7.0, 8.0, 9.0, 10.0]
     assert table["success"].all()
+
+
+def test_an_edge_improvement_keeps_the_spread_of_every_start_made_at_its_design():
+    # Blocks of two designs. From 17 on, both cold starts reach only about 0.09 m (README,
+    # the physical presets); 18 begins a block and gets its 0.47 m from across the edge.
+    result = run_sweep(load_config("mini-cheetah-1dof"), [14.0, 15.0, 16.0, 17.0, 18.0],
+                       workers=1, batch_designs=2)
+    for r in result.results.values():
+        assert r["start_spread"] == pytest.approx(start_spread(r["start_heights"], r["height_m"]))
+    at_18 = result.results[(18.0, None)]
+    assert at_18["best_start"] == "continuation"
+    assert min(at_18["start_heights"].values()) < 0.5 * at_18["height_m"]
+    assert "multimodal" in at_18["flags"].split(";")
+    assert at_18["starts"] == 3 and at_18["iterations"] > 0
 
 
 def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():

@@ -108,7 +108,7 @@ class DesignSolver:
                               foot_travel_m=math.nan, **base), None
         best = max(good, key=lambda r: r.objective)
         height = task.height(best.states[:, -1], p)
-        spread = (max(heights.values()) - min(heights.values())) / max(height, 1e-12)
+        spread = start_spread(heights, height)
         result = JumpResult(success=True, status=best.status, message="solved",
                             height_m=height,
                             takeoff_velocity_mps=float(task.takeoff_velocity(best.states[:, -1], p)),
@@ -136,6 +136,11 @@ CHECK_FIELDS = {"resim_height_m": "resim_height", "resim_error": "resim_error",
                 "tracked_height_m": "tracked_height", "tracked_error": "tracked_error",
                 "feedback_energy": "feedback_energy", "check_error": "check_error"}
 UNCHECKED = dict.fromkeys(CHECK_FIELDS, math.nan)
+
+
+def start_spread(heights: dict, height: float) -> float:
+    """Relative spread of the best heights the starts reached (0: they agree)."""
+    return float((max(heights.values()) - min(heights.values())) / max(height, 1e-12))
 
 
 def time_series(tr: Transcription, raw: RawSolution, p) -> dict:

@@ -33,7 +33,7 @@ from actuopt.config import Config
 from actuopt.errors import ConfigError
 from actuopt.execution import Backend, LocalBackend, Task, TaskDone
 from actuopt.guard import DesignTimeout, deadline, failed_result, nonfinite_reason, one_line
-from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult
+from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult, design_flags, start_spread
 from actuopt.store import SweepStore, design_key
 
 COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_check_error",
@@ -478,27 +478,36 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
                 (target, source, result["hip_ratio"], knee, raw, raws.get(target)))
         tasks = [Task(f"edge {number} round {rounds}", (config, jobs, timeout))
                  for number, jobs in sorted(by_edge.items())]
-        found = {}  # design -> [(source, outcome, seconds, improvement or None)], in edge order
+        # design -> [(source, outcome, (seconds, iterations), improvement or None)], in edge order
+        found = {}
         finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
         for task in tasks:
-            for target, source, outcome, seconds, improved in finished[task.id].value or []:
-                found.setdefault(target, []).append((source, outcome, seconds, improved))
+            for target, source, outcome, cost, improved in finished[task.id].value or []:
+                found.setdefault(target, []).append((source, outcome, cost, improved))
         improved_from = {}
         for target, attempts in sorted(found.items()):
             result = results[target]
             outcomes[target].extend(a[1] for a in attempts)
-            seconds = sum(a[2] for a in attempts)
+            seconds, iterations = (sum(a[2][n] for a in attempts) for n in (0, 1))
             better = [a for a in attempts if a[3] is not None]
             if better:
                 source, outcome, _, (new, new_raw) = max(better, key=lambda a: a[3][1].objective)
                 new["solve_time_s"] = result["solve_time_s"] + seconds
-                new["start_heights"] = {**result["start_heights"], "continuation": outcome[2]}
+                new["iterations"] = result["iterations"] + iterations
+                heights = dict(result["start_heights"])
+                heights["continuation"] = max(heights.get("continuation", -math.inf), outcome[2])
+                # The starts' spread and the flags that depend on it, over all the starts
+                # made at this design (the new result knows only the edge's own).
+                new["start_heights"] = heights
+                new["start_spread"] = start_spread(heights, new["height_m"])
+                new.update(design_flags(config, new))
                 results[target], raws[target] = new, new_raw
                 replaced.add(target)
                 improved_from[target] = source
                 result = new
             else:
                 result["solve_time_s"] += seconds
+                result["iterations"] += iterations
             result["starts"] = len(outcomes[target])
         pairs = [(number, onward, target) for target, source in sorted(improved_from.items())
                  for number, onward in partners[target] if onward != source]
@@ -509,10 +518,10 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
 
 
 def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
-    """Warm solves of one edge: ``(design, source, outcome, seconds, (result, raw) or
-    None)`` each, the checked result only where the start beats the design's solution
-    ``current``. A start that reaches that solution again (higher only by the solver's
-    tolerance) improves nothing: the design keeps its result."""
+    """Warm solves of one edge: ``(design, source, outcome, (seconds, iterations),
+    (result, raw) or None)`` each, the checked result only where the start beats the
+    design's solution ``current``. A start that reaches that solution again (higher only
+    by the solver's tolerance) improves nothing: the design keeps its result."""
     solver = DesignSolver(config)
     out = []
     for target, source, hip, knee, raw, current in jobs:
@@ -528,7 +537,7 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
                                                      and not _same_solution(attempt, current))):
             improved = solver.assess(hip, knee, [attempt])
         out.append((target, source, (attempt.start, attempt.success, height),
-                    attempt.solve_time, improved))
+                    (attempt.solve_time, max(attempt.iterations, 0)), improved))
     return out
 
 
