@@ -90,7 +90,7 @@ class DesignSolver:
         task = self.task
         knee_ratio = knee if task.dof == 2 else float("nan")
         p = task.parameters(hip, knee)
-        good = [r for r in runs if r.success and np.all(np.isfinite(r.states))]
+        good = [r for r in runs if usable(r)]
         heights = {}
         for r in good:
             heights[r.start] = max(heights.get(r.start, -1.0), task.height(r.states[:, -1], p))
@@ -128,6 +128,11 @@ class DesignSolver:
                            self.task.parameters(result["hip_ratio"], knee))
         result.update({field: check[name] for field, name in CHECK_FIELDS.items()})
         return result
+
+
+def usable(run: RawSolution) -> bool:
+    """Whether a run counts as solved: converged, with finite states."""
+    return run.success and bool(np.all(np.isfinite(run.states)))
 
 
 # Result field -> the key of simulate.resimulate's answer it comes from.

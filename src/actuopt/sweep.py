@@ -33,7 +33,8 @@ from actuopt.config import Config
 from actuopt.errors import ConfigError
 from actuopt.execution import Backend, LocalBackend, Task, TaskDone
 from actuopt.guard import DesignTimeout, deadline, failed_result, nonfinite_reason, one_line
-from actuopt.solve import ROW_KEYS, DesignSolver, JumpResult, design_flags, start_spread
+from actuopt.solve import (ROW_KEYS, DesignSolver, JumpResult, design_flags, start_spread,
+                           usable)
 from actuopt.store import SweepStore, design_key
 
 COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_check_error",
@@ -164,7 +165,7 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
             cold_started.add((i, j))
         runs = solver.attempts(hips[i], knee_values[j]) if cold else []
         runs += [warm_solve(p, raw, key) for key, raw in warm]
-        if not any(_usable(r) for r in runs) and not cold:  # no continuation held: start afresh
+        if not any(usable(r) for r in runs) and not cold:  # no continuation held: start afresh
             cold_started.add((i, j))
             runs += solver.attempts(hips[i], knee_values[j])
         return runs
@@ -271,11 +272,6 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
         _refine(config, results, [k for k, r in results.items() if r["success"] and (
             mode == "all" or not r["check_error"] <= accuracy)], timeout)
     return results, raws, outcomes
-
-
-def _usable(run) -> bool:
-    """Whether a run counts as solved (as :meth:`DesignSolver.assess` counts it)."""
-    return run.success and bool(np.all(np.isfinite(run.states)))
 
 
 def _descends_from(runs_at_design, best, origin, parents: dict) -> bool:
