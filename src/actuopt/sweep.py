@@ -153,6 +153,11 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
 
     cold_started = set()
 
+    def cold_solves(i, j):
+        """Every configured start, cold, at design (i, j) (the lattice keeps count)."""
+        cold_started.add((i, j))
+        return solver.attempts(hips[i], knee_values[j])
+
     def next_to_multimodal(warm):
         """Whether a neighbour's own starts disagreed: a multimodal region, where the
         cold starts go on from design to design."""
@@ -161,13 +166,10 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
     def lattice_runs(i, j, p, warm):
         cold = not warm or ((first_row + i) % stride == 0 and j % stride == 0) \
             or next_to_multimodal(warm)
-        if cold:
-            cold_started.add((i, j))
-        runs = solver.attempts(hips[i], knee_values[j]) if cold else []
+        runs = cold_solves(i, j) if cold else []
         runs += [warm_solve(p, raw, key) for key, raw in warm]
         if not any(usable(r) for r in runs) and not cold:  # no continuation held: start afresh
-            cold_started.add((i, j))
-            runs += solver.attempts(hips[i], knee_values[j])
+            runs += cold_solves(i, j)
         return runs
 
     def forward_runs(i, j, p, warm):
@@ -216,8 +218,7 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
             attempt = [warm_solve(p, raw, key) for key, raw in warm
                        if not _descends_from(runs.get(key, []), raw, (i, j), parents)]
             if lattice and (i, j) not in cold_started and next_to_multimodal(warm):
-                cold_started.add((i, j))
-                attempt += solver.attempts(hip, knee)
+                attempt += cold_solves(i, j)
         runs[(i, j)] = runs.get((i, j), []) + attempt
         t0 = time.perf_counter()
         # Checked once, below, when both passes are done: a check of a solution that a
