@@ -1,5 +1,6 @@
 """Sweeps: ranges, continuation, refinement and the checked answer."""
 
+import json
 import math
 
 import numpy as np
@@ -8,6 +9,7 @@ import pytest
 import actuopt
 from actuopt.config import load_config
 from actuopt.errors import ConfigError
+from actuopt.progress import SweepMonitor
 from actuopt.solve import DesignSolver, start_spread
 from actuopt.sweep import parse_range, refinement_config, run_sweep
 
@@ -92,7 +94,7 @@ def test_lattice_on_a_2dof_grid_is_the_grids_and_needs_no_particular_worker_coun
     assert list(one["starts"]) == list(two["starts"])
 
 
-def test_lost_edge_tasks_leave_the_batches_results():
+def test_lost_edge_tasks_leave_the_batches_results_and_are_reported(tmp_path, capsys):
     """An edge task lost with its worker adds no start; the sweep still completes."""
     from actuopt.execution import LocalBackend, TaskDone
 
@@ -106,11 +108,45 @@ def test_lost_edge_tasks_leave_the_batches_results():
 
     config = load_config("seed-1dof", overrides=["task.intervals=20"])
     hips = [6.0, 8.0, 10.0, 12.0]
-    lossy = run_sweep(config, hips, backend=LosesEdges(1), batch_designs=2).table
+    log = tmp_path / "events.jsonl"
+    monitor = SweepMonitor(bar=False, log=log)
+    lossy = run_sweep(config, hips, backend=LosesEdges(1), batch_designs=2,
+                      monitor=monitor).table
+    monitor.close()
     normal = run_sweep(config, hips, workers=1, batch_designs=2).table
     assert lossy["success"].all()
     # The edge designs (8 and 10) got one start more from across the edge, unless lost.
     assert list(normal["starts"] - lossy["starts"]) == [0, 1, 1, 0]
+    # The loss is told, on stderr and in the log.
+    lost = [e for e in map(json.loads, log.read_text().splitlines()) if e["event"] == "lost"]
+    assert [e["task"] for e in lost] == ["edge 0 round 1"]
+    assert "worker process died" in lost[0]["reason"]
+    assert "edge 0 round 1 was lost" in capsys.readouterr().err
+
+
+def test_an_edge_start_that_converges_to_non_finite_states_improves_nothing(monkeypatch):
+    """Such a start is not usable (solve.usable): it neither replaces the design's
+    solution nor counts as a solved start."""
+    from actuopt.sweep import _stitch_task
+    from actuopt.transcription.base import Transcription
+
+    config = load_config("seed-1dof", overrides=["task.intervals=20"])
+    solver = DesignSolver(config)
+    _, source = solver.solve(8.0)
+    _, current = solver.solve(10.0)
+    real_solve = Transcription.solve
+
+    def converges_to_nan(self, parameters, guess):
+        raw = real_solve(self, parameters, guess)
+        raw.states = np.full_like(raw.states, np.nan)
+        raw.objective = current.objective + 1.0  # "better" than the design's own
+        return raw
+
+    monkeypatch.setattr(Transcription, "solve", converges_to_nan)
+    [(target, origin, outcome, cost, improved)] = _stitch_task(
+        config, [((1, 0), (0, 0), 10.0, None, source, current)])
+    assert improved is None
+    assert outcome[1] is False and math.isnan(outcome[2])
 
 
 def test_continuation_counts_its_starts():
@@ -186,6 +222,30 @@ def test_an_edge_improvement_keeps_the_spread_of_every_start_made_at_its_design(
     assert min(at_18["start_heights"].values()) < 0.5 * at_18["height_m"]
     assert "multimodal" in at_18["flags"].split(";")
     assert at_18["starts"] == 3 and at_18["iterations"] > 0
+
+
+def test_an_edge_start_that_improves_nothing_still_counts_among_the_starts(monkeypatch):
+    """Its height enters the design's start heights, spread and flags, as a start made
+    in the design's own block would."""
+    import importlib
+
+    sweep = importlib.import_module("actuopt.sweep")
+    real_task = sweep._stitch_task
+
+    def lands_low(config, jobs, timeout=None, progress=None):
+        # Every edge start reaches a poor basin (1 cm) and so improves nothing.
+        return [(target, source, ("edge", True, 0.01), cost, None)
+                for target, source, _, cost, _ in real_task(config, jobs, timeout, progress)]
+
+    monkeypatch.setattr(sweep, "_stitch_task", lands_low)
+    config = load_config("seed-1dof", overrides=["task.intervals=20"])
+    results = run_sweep(config, [6.0, 8.0, 10.0, 12.0], workers=1, batch_designs=2).results
+    for hip in (8.0, 10.0):  # the two designs on the edge
+        r = results[(hip, None)]
+        assert r["start_heights"]["edge"] == 0.01
+        assert r["start_spread"] == pytest.approx(start_spread(r["start_heights"], r["height_m"]))
+        assert "multimodal" in r["flags"].split(";")
+    assert "edge" not in results[(6.0, None)]["start_heights"]
 
 
 def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from actuopt.solve import UNCHECKED, JumpResult
+from actuopt.solve import UNCHECKED, JumpResult, failed_design
 
 # After the deadline the alarm repeats at this period. CasADi turns an exception raised
 # inside an Ipopt solve into a stop of that solve ("NonIpopt_Exception_Thrown") and
@@ -72,19 +72,12 @@ def deadline(seconds: float | None):
 
 
 def failed_result(hip, knee, reason: str, solve_time: float = 0.0) -> JumpResult:
-    """A design that failed outright: no height, its reason in ``status`` and ``error``.
-
-    The fields are those of a design whose every start failed (see ``solve.py``);
-    ``error`` marks a design that raised, timed out or returned non-finite numbers.
-    """
-    nan = math.nan
-    return JumpResult(success=False, status=f"failed: {reason}", message=reason,
-                      hip_ratio=float(hip), knee_ratio=nan if knee is None else float(knee),
-                      height_m=nan, takeoff_velocity_mps=nan, stance_time_s=nan,
-                      flags="failed", **UNCHECKED, best_start="", start_spread=nan,
-                      bang_bang_fraction=nan, foot_travel_m=nan, starts=0, iterations=0,
-                      solve_time_s=float(solve_time), start_heights={}, artefact="",
-                      error=reason)
+    """A design that failed outright: no height, its reason in ``status`` and ``error``
+    (``error`` marks a design that raised, timed out or returned non-finite numbers)."""
+    return failed_design(status=f"failed: {reason}", message=reason, hip_ratio=float(hip),
+                         knee_ratio=math.nan if knee is None else float(knee), starts=0,
+                         iterations=0, solve_time_s=float(solve_time), start_heights={},
+                         artefact="", error=reason, **UNCHECKED)
 
 
 def nonfinite_reason(result: JumpResult) -> str | None:

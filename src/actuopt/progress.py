@@ -3,7 +3,8 @@
 The bar (designs done, designs per second, ETA, failures so far) shows only when
 stderr is a terminal; the log (``--log FILE``) gets one JSON object per line: a
 ``start`` or ``resume`` event, one ``design`` event per stored design, ``retry``
-events, and a ``finish`` event.
+events, ``lost`` events (a task after the batches that failed as a whole), and a
+``finish`` event.
 """
 
 from __future__ import annotations
@@ -50,6 +51,13 @@ class SweepMonitor:
     def retry(self, batch: str, reason: str):
         self._bar.update(-self._reported.pop(batch, 0))
         self._emit("retry", batch=batch, reason=reason)
+
+    def lost(self, task: str, reason: str):
+        """A task after the batches (an edge's continuation, refinements) failed as a
+        whole: the sweep goes on without what it would have added."""
+        tqdm.write(f"actuopt: {task} was lost ({reason}); its designs keep their "
+                   "solutions", file=sys.stderr)
+        self._emit("lost", task=task, reason=reason)
 
     def batch(self, batch: str, results, worker: str, error: str | None):
         self._bar.update(len(results) - self._reported.pop(batch, 0))

@@ -100,12 +100,8 @@ class DesignSolver:
                     start_heights=heights, artefact="", **UNCHECKED)
         if not good:
             statuses = sorted({r.status for r in runs})
-            return JumpResult(success=False, status="failed: " + ", ".join(statuses),
-                              message="no start converged", height_m=math.nan,
-                              takeoff_velocity_mps=math.nan, stance_time_s=math.nan,
-                              flags="failed", best_start="",
-                              start_spread=math.nan, bang_bang_fraction=math.nan,
-                              foot_travel_m=math.nan, **base), None
+            return failed_design(status="failed: " + ", ".join(statuses),
+                                 message="no start converged", **base), None
         best = max(good, key=lambda r: r.objective)
         height = task.height(best.states[:, -1], p)
         spread = start_spread(heights, height)
@@ -128,6 +124,15 @@ class DesignSolver:
                            self.task.parameters(result["hip_ratio"], knee))
         result.update({field: check[name] for field, name in CHECK_FIELDS.items()})
         return result
+
+
+def failed_design(**fields) -> JumpResult:
+    """A design without a solution: no height, and every field a solved design has
+    (``fields`` gives its grid point, status, message and counts)."""
+    nan = math.nan
+    return JumpResult(success=False, height_m=nan, takeoff_velocity_mps=nan,
+                      stance_time_s=nan, flags="failed", best_start="", start_spread=nan,
+                      bang_bang_fraction=nan, foot_travel_m=nan, **fields)
 
 
 def usable(run: RawSolution) -> bool:

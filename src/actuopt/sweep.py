@@ -138,7 +138,7 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
     shape = (len(hips), len(knee_values))
     results, raws, runs, chains = {}, {}, {}, {}
     # id of each warm-started run -> (the design whose solution it started from, the run);
-    # the run is kept so that an id freed and reused by another object cannot match.
+    # holding the run keeps it alive, so that its id cannot pass to another object.
     parents: dict[int, tuple] = {}
     continuation = config.solver.continuation
     every_design = config.solver.multistart == "every_design"
@@ -268,11 +268,18 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
             guarded(check_at, i, j)
     outcomes = {key: [(r.start, r.success, _height(solver, results[key], r)) for r in attempt]
                 for key, attempt in runs.items()}
-    mode, accuracy = config.solver.refine, config.solver.accuracy
-    if mode in ("failed_checks", "all"):
-        _refine(config, results, [k for k, r in results.items() if r["success"] and (
-            mode == "all" or not r["check_error"] <= accuracy)], timeout)
+    _refine(config, results, [k for k, r in results.items() if _refined_here(config, r)],
+            timeout)
     return results, raws, outcomes
+
+
+def _refined_here(config: Config, result: JumpResult) -> bool:
+    """Whether ``solver.refine`` re-solves this design as soon as its solution is final:
+    every solved design (``"all"``), or those failing their check (``"failed_checks"``).
+    ``no_jump`` anomalies wait for their neighbours (:func:`run_sweep`)."""
+    mode = config.solver.refine
+    return result["success"] and (mode == "all" or mode == "failed_checks"
+                                  and not result["check_error"] <= config.solver.accuracy)
 
 
 def _descends_from(runs_at_design, best, origin, parents: dict) -> bool:
@@ -396,12 +403,12 @@ def run_sweep(config: Config, hips, knees=None,
 
     if len(blocks) > 1 and config.solver.continuation:
         _stitch_blocks(config, blocks, results, raws, outcomes, len(knee_values), timeout,
-                       backend)
+                       backend, monitor)
     _cross_design_flags(config, results, shape)
     if config.solver.refine in ("anomalies", "failed_checks"):
         _refine(config, results, [k for k, r in results.items()
                                   if "no_jump" in r["flags"] and "refined_height_m" not in r],
-                timeout, backend)
+                timeout, backend, monitor)
     _diagnose(config, results, outcomes)
 
     table = pd.DataFrame([_row(results[(i, j)]) for i in range(shape[0])
@@ -441,7 +448,7 @@ def _check_ratios(values, joint):
 
 
 def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None,
-                   backend: Backend | None = None):
+                   backend: Backend | None = None, monitor=None):
     """Continuation across block edges: each edge row starts from the row next to it.
 
     Edges run in rounds, each edge one task for ``backend`` (default: this process).
@@ -451,7 +458,8 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
     round starts from the solutions the round before left, so the result does not
     depend on the order in which tasks finish; a design improved from two sides keeps
     the better. A continuation start that raises or runs past ``timeout`` seconds is
-    dropped.
+    dropped; an edge task lost as a whole is reported to ``monitor``, and its designs
+    keep their own solutions.
     """
     partners = {}  # design -> [(edge number, design across that edge)]
     for number, (left, right) in enumerate(zip(blocks[:-1], blocks[1:])):
@@ -479,6 +487,7 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
         found = {}
         finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
         for task in tasks:
+            _report_lost(finished[task.id], monitor)
             for target, source, outcome, cost, improved in finished[task.id].value or []:
                 found.setdefault(target, []).append((source, outcome, cost, improved))
         improved_from = {}
@@ -486,39 +495,42 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
             result = results[target]
             outcomes[target].extend(a[1] for a in attempts)
             seconds, iterations = (sum(a[2][n] for a in attempts) for n in (0, 1))
+            # Every edge start counts among the design's starts, as a start made in its
+            # block would (its best height per start name, as in DesignSolver.assess).
+            heights = dict(result["start_heights"])
+            for _, (start, ok, height), _, _ in attempts:
+                if ok:
+                    heights[start] = max(heights.get(start, -math.inf), height)
             better = [a for a in attempts if a[3] is not None]
             if better:
-                source, outcome, _, (new, new_raw) = max(better, key=lambda a: a[3][1].objective)
-                new["solve_time_s"] = result["solve_time_s"] + seconds
-                new["iterations"] = result["iterations"] + iterations
-                heights = dict(result["start_heights"])
-                heights["continuation"] = max(heights.get("continuation", -math.inf), outcome[2])
-                # The starts' spread and the flags that depend on it, over all the starts
-                # made at this design (the new result knows only the edge's own).
-                new["start_heights"] = heights
-                new["start_spread"] = start_spread(heights, new["height_m"])
-                new.update(design_flags(config, new))
+                source, _, _, (new, new_raw) = max(better, key=lambda a: a[3][1].objective)
+                new["solve_time_s"] = result["solve_time_s"]
+                new["iterations"] = result["iterations"]
                 results[target], raws[target] = new, new_raw
                 replaced.add(target)
                 improved_from[target] = source
                 result = new
-            else:
-                result["solve_time_s"] += seconds
-                result["iterations"] += iterations
+            result["solve_time_s"] += seconds
+            result["iterations"] += iterations
             result["starts"] = len(outcomes[target])
+            if result["success"]:
+                # The starts' spread and the flags that depend on it, over all the starts
+                # made at this design (an improving result knows only the edge's start).
+                result["start_heights"] = heights
+                result["start_spread"] = start_spread(heights, result["height_m"])
+                result.update(design_flags(config, result))
         pairs = [(number, onward, target) for target, source in sorted(improved_from.items())
                  for number, onward in partners[target] if onward != source]
-    if config.solver.refine in ("failed_checks", "all"):
-        _refine(config, results, [k for k in sorted(replaced) if config.solver.refine == "all"
-                                  or not results[k]["check_error"] <= config.solver.accuracy],
-                timeout, backend)
+    _refine(config, results, [k for k in sorted(replaced) if _refined_here(config, results[k])],
+            timeout, backend, monitor)
 
 
 def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
     """Warm solves of one edge: ``(design, source, outcome, (seconds, iterations),
     (result, raw) or None)`` each, the checked result only where the start beats the
     design's solution ``current``. A start that reaches that solution again (higher only
-    by the solver's tolerance) improves nothing: the design keeps its result."""
+    by the solver's tolerance) improves nothing: the design keeps its result. A start
+    that raises, or whose solve and check run past ``timeout`` seconds, is dropped."""
     solver = DesignSolver(config)
     out = []
     for target, source, hip, knee, raw, current in jobs:
@@ -526,16 +538,25 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
         try:
             with deadline(timeout):
                 attempt = solver.transcription.solve(p, raw.as_guess())
+                improved = None
+                if usable(attempt) and (current is None or (
+                        attempt.objective > current.objective + 1e-9
+                        and not _same_solution(attempt, current))):
+                    result, best = solver.assess(hip, knee, [attempt])
+                    if result["success"] and nonfinite_reason(result) is None:
+                        improved = (result, best)
         except (DesignTimeout, Exception):
             continue
-        height = solver.task.height(attempt.states[:, -1], p) if attempt.success else math.nan
-        improved = None
-        if attempt.success and (current is None or (attempt.objective > current.objective + 1e-9
-                                                     and not _same_solution(attempt, current))):
-            improved = solver.assess(hip, knee, [attempt])
-        out.append((target, source, (attempt.start, attempt.success, height),
+        height = solver.task.height(attempt.states[:, -1], p) if usable(attempt) else math.nan
+        out.append((target, source, (attempt.start, usable(attempt), height),
                     (attempt.solve_time, max(attempt.iterations, 0)), improved))
     return out
+
+
+def _report_lost(done: TaskDone, monitor):
+    """Tell ``monitor`` of a task that failed as a whole (its designs keep what they had)."""
+    if done.error is not None and monitor:
+        monitor.lost(done.task.id, done.error)
 
 
 def _prebuild(backend: Backend | None, config: Config):
@@ -608,11 +629,13 @@ def refinement_config(config: Config) -> Config:
     return config.model_copy(update={"task": task.model_copy(update=update)})
 
 
-def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend | None = None):
+def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend | None = None,
+            monitor=None):
     """Re-solve ``keys`` on the refined mesh; record the height and its check.
 
     With a ``backend``, the designs are spread over its workers (a few per task).
-    A refinement that raises or runs past ``timeout`` seconds records no height.
+    A refinement that raises or runs past ``timeout`` seconds records no height; a task
+    lost as a whole is reported to ``monitor``.
     """
     if not keys:
         return
@@ -625,6 +648,7 @@ def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend 
              for n in range(0, len(jobs), size)]
     for done in _run_tasks(backend, _refine_task, tasks):
         if done.value is None:  # the task was lost: these designs stay unrefined
+            _report_lost(done, monitor)
             continue
         for key, height, error, seconds in done.value:
             result = results[key]
@@ -642,7 +666,7 @@ def _refine_task(config, jobs, timeout=None, progress=None) -> list:
         try:
             with deadline(timeout):
                 refined, _ = solver.solve(hip, knee)
-        except (DesignTimeout, Exception) as exc:  # the coarse answer stands, unchecked
+        except (DesignTimeout, Exception) as exc:  # the coarse answer stands, unrefined
             refined = failed_result(hip, knee, _reason(exc), time.perf_counter() - started)
         ok = refined["success"]
         out.append((key, refined["height_m"] if ok else math.nan,
