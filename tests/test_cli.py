@@ -41,6 +41,15 @@ def run(*args, cwd=None):
     (["solve", "--preset", "seed-1dof", "--set", "task.transcription=simpson", "--hip", "5"],
      "task.transcription"),
     (["solve", "--preset", "seed-1dof"], "Missing option '--hip'"),
+    (["solve", "--preset", "seed-1dof", "--set", "leg.body_mass=inf", "--hip", "5"],
+     "leg.body_mass: Input should be a finite number"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "1:1e308:1e-300"], "more than 100000 values"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "5", "--timeout", "nan"],
+     "nan is not a finite number"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "5", "--scheduler", ""],
+     "--scheduler needs an address"),
+    # The address is checked before DIR is made.
+    (["run", "--scheduler", "notaurl"], "malformed Dask scheduler address"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
     out = tmp_path / "out"
@@ -52,6 +61,50 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
     assert "Traceback" not in proc.stderr
     assert not out.exists()
     assert list(tmp_path.iterdir()) == []  # no scratch folder left either
+
+
+def _one_line_exit_2(proc, message):
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], proc.stderr
+
+
+def test_bad_files_and_folders_are_one_line_and_exit_2(tmp_path):
+    (tmp_path / "binary.toml").write_bytes(b"\xff\xfe motor")
+    (tmp_path / "flat.csv").write_text("speed,torque\n0,0\n1,0\n2,0\n3,0\n")
+    (tmp_path / "curve.csv").write_text("0,3\n50,3\n100,2\n150,1\n190,0\n")
+    (tmp_path / "a_file").write_text("")
+    (tmp_path / "thesis").mkdir()
+    (tmp_path / "thesis" / "chapter1.tex").write_text("mine")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    cases = [
+        ((), "missing command"),
+        (("solve", "--config", "binary.toml", "--hip", "5", "--out", "o"), "is not valid TOML"),
+        (("fit-motor", "flat.csv", "--rotor-inertia", "1e-5", "--out", "o"),
+         "need positive torques at 3 or more distinct speeds"),
+        (("fit-motor", "curve.csv", "--rotor-inertia", "nan", "--out", "o"),
+         "nan is not a finite number"),
+        (("solve", "--preset", "seed-1dof", "--hip", "5", "--out", "a_file/o"),
+         "cannot create a_file/o"),
+        (("sweep", "--preset", "seed-1dof", "--hip", "5", "--out", "a_file/o"), "a_file"),
+        # A folder of the user's is refused, not replaced.
+        (("solve", "--preset", "seed-1dof", "--hip", "5", "--out", "thesis"),
+         "thesis holds files that this command does not write (chapter1.tex)"),
+    ]
+    for args, message in cases:
+        proc = run(*args, cwd=tmp_path)
+        _one_line_exit_2(proc, message)
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    assert (tmp_path / "thesis" / "chapter1.tex").read_text() == "mine"
+
+
+def test_solve_replaces_its_own_earlier_output(tmp_path):
+    out = tmp_path / "design"
+    for _ in range(2):
+        proc = run("solve", "--preset", "seed-1dof", "--set", "task.intervals=30", "--hip", "10",
+                   "--no-figures", "--out", str(out))
+        assert proc.returncode == 0, proc.stderr
+    assert [p.name for p in out.iterdir()] == ["solution.json"]
 
 
 def test_presets_lists_all():

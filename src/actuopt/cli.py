@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -25,6 +26,7 @@ engine_options = [
     click.option("--scheduler", metavar="tcp://HOST:PORT",
                  help="Run on the workers of this Dask distributed scheduler instead."),
     click.option("--timeout", type=click.FloatRange(min=0, min_open=True), metavar="SECONDS",
+                 callback=lambda ctx, param, value: _finite(value, "--timeout"),
                  help="Record a design still solving after this long as failed."),
     click.option("--force", is_flag=True,
                  help="Start afresh in DIR even if it holds a sweep of another configuration."),
@@ -32,6 +34,13 @@ engine_options = [
                  help="Append one JSON line per design (and start/finish events) to FILE."),
     click.option("--quiet", is_flag=True, help="No progress bar."),
 ]
+
+
+def _finite(value, name):
+    """``value`` unless it is NaN or infinite (Click's ranges let both through)."""
+    if value is not None and not math.isfinite(value):
+        raise click.BadParameter(f"{value} is not a finite number", param_hint=name)
+    return value
 
 
 def _with(options):
@@ -53,6 +62,8 @@ def _engine(workers, scheduler, timeout, force, log_file, quiet) -> dict:
 
     if workers is not None and scheduler is not None:
         raise ActuoptError("give --workers or --scheduler, not both")
+    if scheduler is not None and not scheduler.strip():
+        raise ActuoptError("--scheduler needs an address, tcp://HOST:PORT")
     return dict(workers=workers, scheduler=scheduler, timeout=timeout, force=force,
                 monitor=SweepMonitor(bar=not quiet, log=log_file))
 
@@ -83,8 +94,8 @@ def solve(preset, config_file, overrides, hip, knee, out, no_figures):
     config = load_config(preset, config_file, overrides)
     if config.leg.dof == 1 and knee is not None:
         raise ActuoptError("a 1DoF leg has no knee gear ratio")
-    result = solve_design(config, hip, knee)
-    with staged_output(Path(out)) as stage:
+    with staged_output(Path(out), ("solution.json", "figures")) as stage:
+        result = solve_design(config, hip, knee)
         write_json(stage / "solution.json", solution_record(result, config))
         if result["success"] and not no_figures:
             from actuopt.plots import design_figures
@@ -174,7 +185,9 @@ def report(folder):
 
 @cli.command("fit-motor")
 @click.argument("csv_file", type=click.Path(dir_okay=False))
-@click.option("--rotor-inertia", type=float, required=True, help="Rotor inertia [kg*m^2].")
+@click.option("--rotor-inertia", type=click.FloatRange(min=0), required=True,
+              callback=lambda ctx, param, value: _finite(value, "--rotor-inertia"),
+              help="Rotor inertia [kg*m^2].")
 @click.option("--out", type=click.Path(file_okay=False), required=True)
 def fit_motor(csv_file, rotor_inertia, out):
     """Fit the three-constraint envelope to a measured torque-speed curve (CSV)."""
@@ -187,8 +200,8 @@ def fit_motor(csv_file, rotor_inertia, out):
         raise ActuoptError(f"file not found: {csv_file}") from None
     except ValueError as exc:
         raise ActuoptError(str(exc)) from None
-    motor = fit_envelope(speed, torque, rotor_inertia)
-    with staged_output(Path(out)) as stage:
+    with staged_output(Path(out), ("motor.json", "motor_fit.png")) as stage:
+        motor = fit_envelope(speed, torque, rotor_inertia)
         values = {k: getattr(motor, k) for k in ("saturation_torque", "free_speed",
                                                  "line_intercept", "line_slope", "rotor_inertia")}
         write_json(stage / "motor.json", values)
@@ -198,10 +211,18 @@ def fit_motor(csv_file, rotor_inertia, out):
 
 def main(argv=None):
     """Entry point: bad input ends with one line on stderr and exit status 2."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if not args:
+        click.echo("actuopt: error: missing command (see actuopt --help)", err=True)
+        sys.exit(2)
     try:
-        cli.main(args=argv, prog_name="actuopt", standalone_mode=False)
+        cli.main(args=args, prog_name="actuopt", standalone_mode=False)
     except ActuoptError as exc:
         click.echo(f"actuopt: error: {exc}", err=True)
+        sys.exit(2)
+    except OSError as exc:  # an output folder that cannot be made, a full disk, ...
+        where = f"{exc.filename}: " if exc.filename else ""
+        click.echo(f"actuopt: error: {where}{exc.strerror or exc}", err=True)
         sys.exit(2)
     except click.UsageError as exc:
         click.echo(f"actuopt: error: {exc.format_message()}", err=True)

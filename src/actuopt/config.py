@@ -26,7 +26,9 @@ START_KINDS = ("extension", "countermovement", "zero")
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # Every number must be finite: an infinite mass or length only shows up later as
+    # NaNs inside the solver.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class MotorConfig(_Section):
@@ -291,10 +293,13 @@ def load_config(preset: str | None = None, config_file: str | Path | None = None
             data = _merge(data, tomllib.loads(path.read_text()))
         except FileNotFoundError:
             raise ConfigError(f"config file not found: {path}") from None
-        except tomllib.TOMLDecodeError as exc:
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
             raise ConfigError(f"config file {path} is not valid TOML: {exc}") from None
+        except OSError as exc:
+            raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from None
     if not data:
-        raise ConfigError("give --preset or --config")
+        raise ConfigError(f"config file {config_file} is empty" if config_file is not None
+                          else "give --preset or --config")
     for text in overrides:
         data = _merge(data, parse_override(text))
     return build_config(data)

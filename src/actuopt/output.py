@@ -15,6 +15,7 @@ import numpy as np
 
 from actuopt import __version__
 from actuopt.config import Config
+from actuopt.errors import ActuoptError
 
 SERIES = ("t", "angles", "rates", "torque", "joint_speed", "motor_speed", "motor_torque",
           "ground_force_t", "ground_force", "control_t", "controls", "hip_height", "foot_x",
@@ -100,14 +101,26 @@ def replaced_folder(path: Path):
 
 
 @contextlib.contextmanager
-def staged_output(out: Path):
+def staged_output(out: Path, products: tuple[str, ...]):
     """Write into a scratch folder beside ``out`` and move it into place at the end.
 
-    A run that fails part-way leaves no half-written results behind.
+    A run that fails part-way leaves no half-written results behind. ``out`` replaces
+    an earlier folder of the same ``products`` only: a folder holding anything else is
+    refused, before any work, rather than deleted.
     """
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    if out.exists():
+        foreign = sorted(p.name for p in out.iterdir() if p.name not in products) \
+            if out.is_dir() else [out.name]
+        if foreign:
+            raise ActuoptError(f"{out} holds files that this command does not write "
+                               f"({', '.join(foreign[:3])}{', ...' if len(foreign) > 3 else ''}); "
+                               "choose another --out")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    except OSError as exc:
+        raise ActuoptError(f"cannot create {out}: {exc.strerror}") from None
     try:
         yield stage
     except BaseException:

@@ -131,11 +131,11 @@ def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES, *
     Each study is a resumable sweep folder ``out/NAME``; ``summary.txt`` comes last.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    backend = make_backend(workers, scheduler)  # a bad address fails before DIR exists
     lines = ["actuopt default study: best gear ratios (hip/knee) and heights", ""]
     found = {}
-    backend = make_backend(workers, scheduler)
     try:
+        out.mkdir(parents=True, exist_ok=True)
         for name, preset, overrides, hip, knee in studies:
             config = load_config(preset, overrides=overrides)
             config = config.model_copy(update={"name": name})

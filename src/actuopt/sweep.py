@@ -45,6 +45,7 @@ COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_check
 BATCH_DESIGNS = 8
 # Refinements (a few cold solves on a finer mesh each) go to the workers this many a task.
 REFINE_DESIGNS = 2
+MAX_RANGE_VALUES = 100_000  # per range: a typo, not a sweep, beyond this
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 
 
@@ -62,9 +63,10 @@ def parse_range(text: str, what: str = "range") -> np.ndarray:
             raise ConfigError(f"{what} {text!r}: STEP must be positive")
         if stop < start:
             raise ConfigError(f"{what} {text!r}: STOP is below START")
-        count = int(math.floor((stop - start) / step + 1e-9)) + 1
-        if count > 100_000:
-            raise ConfigError(f"{what} {text!r}: {count} values is too many")
+        steps = (stop - start) / step
+        if not steps < MAX_RANGE_VALUES:  # also an infinite count (a tiny STEP)
+            raise ConfigError(f"{what} {text!r}: more than {MAX_RANGE_VALUES} values")
+        count = int(math.floor(steps + 1e-9)) + 1
         values = np.round(start + step * np.arange(count), 10)
     if np.any(values <= 0):
         raise ConfigError(f"{what} {text!r}: gear ratios must be positive")

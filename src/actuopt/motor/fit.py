@@ -26,7 +26,15 @@ def read_curve(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     if len(rows) < 4:
         raise ValueError(f"{path}: need at least 4 (speed, torque) points, got {len(rows)}")
     data = np.array(rows)
-    return data[:, 0], data[:, 1]
+    speed, torque = data[:, 0], data[:, 1]
+    if not np.all(np.isfinite(data)):
+        raise ValueError(f"{path}: every speed and torque must be a finite number")
+    if np.any(speed < 0) or np.any(torque < 0):
+        raise ValueError(f"{path}: speeds and torques must not be negative (one quadrant)")
+    # Three numbers are fitted (saturation torque, the line's intercept and slope).
+    if len(np.unique(speed)) < 3 or not torque.max() > 0:
+        raise ValueError(f"{path}: need positive torques at 3 or more distinct speeds")
+    return speed, torque
 
 
 def fit_envelope(speed, torque, rotor_inertia: float, name="fitted") -> Motor:
