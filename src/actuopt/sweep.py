@@ -268,8 +268,8 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
     for i in range(shape[0]):
         for j in range(shape[1]):
             guarded(check_at, i, j)
-    outcomes = {key: [(r.start, r.success, _height(solver, results[key], r)) for r in attempt]
-                for key, attempt in runs.items()}
+    outcomes = {(i, j): [_outcome(solver, solver.task.parameters(hips[i], knee_values[j]), r)
+                         for r in attempt] for (i, j), attempt in runs.items()}
     _refine(config, results, [k for k, r in results.items() if _refined_here(config, r)],
             timeout)
     return results, raws, outcomes
@@ -319,11 +319,10 @@ def _reason(exc: BaseException) -> str:
     return str(exc) if isinstance(exc, DesignTimeout) else one_line(exc)
 
 
-def _height(solver, result, raw):
-    if not raw.success:
-        return math.nan
-    knee = None if solver.task.dof == 1 else result["knee_ratio"]
-    return solver.task.height(raw.states[:, -1], solver.task.parameters(result["hip_ratio"], knee))
+def _outcome(solver, p, run) -> tuple[str, bool, float]:
+    """``(start, usable, height)`` of one run at the design of parameters ``p``."""
+    ok = usable(run)
+    return run.start, ok, solver.task.height(run.states[:, -1], p) if ok else math.nan
 
 
 def grid_batches(n_hip: int, n_knee: int, batch_designs: int = BATCH_DESIGNS) -> list[np.ndarray]:
@@ -549,8 +548,7 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
                         improved = (result, best)
         except (DesignTimeout, Exception):
             continue
-        height = solver.task.height(attempt.states[:, -1], p) if usable(attempt) else math.nan
-        out.append((target, source, (attempt.start, usable(attempt), height),
+        out.append((target, source, _outcome(solver, p, attempt),
                     (attempt.solve_time, max(attempt.iterations, 0)), improved))
     return out
 
