@@ -119,11 +119,17 @@ class DesignSolver:
     def check(self, result: JumpResult, raw: RawSolution) -> JumpResult:
         """Re-simulate a successful result's solution (both replays) and record the
         check's fields in ``result``."""
-        knee = None if self.task.dof == 1 else result["knee_ratio"]
         check = resimulate(self.task, self.transcription, raw,
-                           self.task.parameters(result["hip_ratio"], knee))
+                           self.task.parameters(*design_ratios(result)))
         result.update({field: check[name] for field, name in CHECK_FIELDS.items()})
         return result
+
+
+def design_ratios(result: JumpResult) -> tuple[float, float | None]:
+    """A result's gear ratios as the solver takes them: ``(hip, knee)``, knee None for a
+    1DoF leg (whose results carry a NaN knee ratio)."""
+    knee = result["knee_ratio"]
+    return result["hip_ratio"], None if math.isnan(knee) else knee
 
 
 def failed_design(**fields) -> JumpResult:

@@ -33,8 +33,8 @@ from actuopt.config import Config
 from actuopt.errors import ConfigError
 from actuopt.execution import Backend, LocalBackend, Task, TaskDone
 from actuopt.guard import DesignTimeout, deadline, failed_result, nonfinite_reason, one_line
-from actuopt.solve import (ROW_KEYS, DesignSolver, JumpResult, design_flags, start_spread,
-                           usable)
+from actuopt.solve import (ROW_KEYS, DesignSolver, JumpResult, design_flags, design_ratios,
+                           start_spread, usable)
 from actuopt.store import SweepStore, design_key
 
 COLUMNS = list(ROW_KEYS) + ["trapped_starts", "refined_height_m", "refined_check_error",
@@ -168,11 +168,11 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
     def lattice_runs(i, j, p, warm):
         cold = not warm or ((first_row + i) % stride == 0 and j % stride == 0) \
             or next_to_multimodal(warm)
-        runs = cold_solves(i, j) if cold else []
-        runs += [warm_solve(p, raw, key) for key, raw in warm]
-        if not any(usable(r) for r in runs) and not cold:  # no continuation held: start afresh
-            runs += cold_solves(i, j)
-        return runs
+        attempt = cold_solves(i, j) if cold else []
+        attempt += [warm_solve(p, raw, key) for key, raw in warm]
+        if not any(usable(r) for r in attempt) and not cold:  # no continuation held: afresh
+            attempt += cold_solves(i, j)
+        return attempt
 
     def forward_runs(i, j, p, warm):
         if lattice:
@@ -182,10 +182,10 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
         previous = chains.get(previous_key)
         kinds = config.solver.starts
         if every_design or previous is None:
-            runs = solver.attempts(hips[i], knee_values[j])
-            assigned = dict(zip(kinds, runs))
+            attempt = solver.attempts(hips[i], knee_values[j])
+            assigned = dict(zip(kinds, attempt))
         else:
-            runs, solved, assigned = [], {}, {}
+            attempt, solved, assigned = [], {}, {}
             for kind in kinds:
                 source = previous.get(kind)
                 if source is None:  # this chain failed before: restart it cold
@@ -196,14 +196,14 @@ def _solve_block(config: Config, hips, knee_values, first_row=0, progress=None, 
                     run = warm_solve(p, source, previous_key, kind)
                     solved[id(source)] = run
                 assigned[kind] = run
-                if all(run is not r for r in runs):
-                    runs.append(run)
+                if all(run is not r for r in attempt):
+                    attempt.append(run)
         chains[(i, j)] = _merge_chains(assigned)
         # Chains have continued the previous design's solutions already (a merged chain
         # keeps one of its equal solutions, not necessarily the one that is best there).
         sources = [] if every_design else list((previous or {}).values())
-        return runs + [warm_solve(p, raw, key) for key, raw in warm
-                       if not any(raw is r or _same_solution(raw, r) for r in sources)]
+        return attempt + [warm_solve(p, raw, key) for key, raw in warm
+                          if not any(raw is r or _same_solution(raw, r) for r in sources)]
 
     def solve_at(i, j, direction):
         hip, knee = hips[i], knee_values[j]
@@ -299,7 +299,7 @@ def _merge_chains(assigned: dict) -> dict:
     """Start kind -> its chain's solution at this design; equal solutions share one."""
     chains, distinct = {}, []
     for kind, run in assigned.items():
-        if not run.success:
+        if not usable(run):  # a failed chain restarts cold at the next design
             continue
         same = next((d for d in distinct if _same_solution(d, run)), None)
         if same is None:
@@ -479,9 +479,8 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
             raw, result = raws.get(source), results[target]
             if raw is None or "error" in result:  # an outright failure stays failed
                 continue
-            knee = None if config.leg.dof == 1 else result["knee_ratio"]
             by_edge.setdefault(number, []).append(
-                (target, source, result["hip_ratio"], knee, raw, raws.get(target)))
+                (target, source, *design_ratios(result), raw, raws.get(target)))
         tasks = [Task(f"edge {number} round {rounds}", (config, jobs, timeout))
                  for number, jobs in sorted(by_edge.items())]
         # design -> [(source, outcome, (seconds, iterations), improvement or None)], in edge order
@@ -639,9 +638,7 @@ def _refine(config: Config, results: dict, keys, timeout=None, backend: Backend 
     """
     if not keys:
         return
-    jobs = [(key, results[key]["hip_ratio"],
-             None if math.isnan(results[key]["knee_ratio"]) else results[key]["knee_ratio"])
-            for key in sorted(keys)]
+    jobs = [(key, *design_ratios(results[key])) for key in sorted(keys)]
     size = REFINE_DESIGNS if backend is not None else len(jobs)
     _prebuild(backend, refinement_config(config))
     tasks = [Task(f"refine {n}", (config, jobs[n:n + size], timeout))
