@@ -180,7 +180,7 @@ class Transcription(ABC):
 
         A warm start (a neighbour's solution and multipliers) begins near the optimum,
         so it starts with a small barrier parameter (``solver.warm_start_barrier``) and
-        barely pushes the point off its active bounds; a cold start takes Ipopt's
+        pushes the point only a little off its active bounds; a cold start takes Ipopt's
         default path.
         """
         opti = self.opti
@@ -199,9 +199,15 @@ class Transcription(ABC):
         plugin = {"expand": True, "print_time": False, "error_on_fail": False,
                   "detect_simple_bounds": True}
         ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol}
+        # Pushes of 1e-5 (variables, slacks and multipliers off their bounds): against
+        # 1e-7, 14% fewer iterations on 24 seed 2DoF neighbour pairs, 8% and 18% on the
+        # seed and physical 1DoF, 5% on the physical 2DoF; the whole seed fine grid took
+        # 11% fewer iterations, the same heights (2026-12-12). A neighbour's point sits
+        # on bounds that the new design moves (a gear's speed limit), and a point pushed
+        # too little stalls at tiny steps.
         warm = dict(ipopt, warm_start_init_point="yes", mu_init=options.warm_start_barrier,
-                    warm_start_bound_push=1e-7, warm_start_slack_bound_push=1e-7,
-                    warm_start_mult_bound_push=1e-7)
+                    warm_start_bound_push=1e-5, warm_start_slack_bound_push=1e-5,
+                    warm_start_mult_bound_push=1e-5)
         self._cold = ca.nlpsol("cold", "ipopt", nlp, dict(plugin, ipopt=ipopt))
         self._warm = ca.nlpsol("warm", "ipopt", nlp, dict(plugin, ipopt=warm)) \
             if options.warm_start else self._cold
