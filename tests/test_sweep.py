@@ -143,10 +143,9 @@ def test_an_edge_start_that_converges_to_non_finite_states_improves_nothing(monk
         return raw
 
     monkeypatch.setattr(Transcription, "solve", converges_to_nan)
-    [(target, origin, outcome, cost, improved)] = _stitch_task(
-        config, [((1, 0), (0, 0), 10.0, None, source, current)])
-    assert improved is None
-    assert outcome[1] is False and math.isnan(outcome[2])
+    [start] = _stitch_task(config, [((1, 0), (0, 0), 10.0, None, source, current)])
+    assert start.improvement is None
+    assert start.outcome[1] is False and math.isnan(start.outcome[2])
 
 
 def test_continuation_counts_its_starts():
@@ -234,8 +233,8 @@ def test_an_edge_start_that_improves_nothing_still_counts_among_the_starts(monke
 
     def lands_low(config, jobs, timeout=None, progress=None):
         # Every edge start reaches a poor basin (1 cm) and so improves nothing.
-        return [(target, source, ("edge", True, 0.01), cost, None)
-                for target, source, _, cost, _ in real_task(config, jobs, timeout, progress)]
+        return [start._replace(outcome=("edge", True, 0.01), improvement=None)
+                for start in real_task(config, jobs, timeout, progress)]
 
     monkeypatch.setattr(sweep, "_stitch_task", lands_low)
     config = load_config("seed-1dof", overrides=["task.intervals=20"])

@@ -24,7 +24,7 @@ import math
 import re
 import time
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -483,35 +483,34 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
                 (target, source, *design_ratios(result), raw, raws.get(target)))
         tasks = [Task(f"edge {number} round {rounds}", (config, jobs, timeout))
                  for number, jobs in sorted(by_edge.items())]
-        # design -> [(source, outcome, (seconds, iterations), improvement or None)], in edge order
-        found = {}
+        found = {}  # design -> its EdgeStarts, in edge order
         finished = {done.task.id: done for done in _run_tasks(backend, _stitch_task, tasks)}
         for task in tasks:
             _report_lost(finished[task.id], monitor)
-            for target, source, outcome, cost, improved in finished[task.id].value or []:
-                found.setdefault(target, []).append((source, outcome, cost, improved))
+            for start in finished[task.id].value or []:
+                found.setdefault(start.design, []).append(start)
         improved_from = {}
-        for target, attempts in sorted(found.items()):
+        for target, starts in sorted(found.items()):
             result = results[target]
-            outcomes[target].extend(a[1] for a in attempts)
-            seconds, iterations = (sum(a[2][n] for a in attempts) for n in (0, 1))
+            outcomes[target].extend(s.outcome for s in starts)
             # Every edge start counts among the design's starts, as a start made in its
             # block would (its best height per start name, as in DesignSolver.assess).
             heights = dict(result["start_heights"])
-            for _, (start, ok, height), _, _ in attempts:
+            for name, ok, height in (s.outcome for s in starts):
                 if ok:
-                    heights[start] = max(heights.get(start, -math.inf), height)
-            better = [a for a in attempts if a[3] is not None]
+                    heights[name] = max(heights.get(name, -math.inf), height)
+            better = [s for s in starts if s.improvement is not None]
             if better:
-                source, _, _, (new, new_raw) = max(better, key=lambda a: a[3][1].objective)
+                best = max(better, key=lambda s: s.improvement[1].objective)
+                new, new_raw = best.improvement
                 new["solve_time_s"] = result["solve_time_s"]
                 new["iterations"] = result["iterations"]
                 results[target], raws[target] = new, new_raw
                 replaced.add(target)
-                improved_from[target] = source
+                improved_from[target] = best.source
                 result = new
-            result["solve_time_s"] += seconds
-            result["iterations"] += iterations
+            result["solve_time_s"] += sum(s.seconds for s in starts)
+            result["iterations"] += sum(s.iterations for s in starts)
             result["starts"] = len(outcomes[target])
             if result["success"]:
                 # The starts' spread and the flags that depend on it, over all the starts
@@ -525,9 +524,19 @@ def _stitch_blocks(config, blocks, results, raws, outcomes, n_knee, timeout=None
             timeout, backend, monitor)
 
 
-def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
-    """Warm solves of one edge: ``(design, source, outcome, (seconds, iterations),
-    (result, raw) or None)`` each, the checked result only where the start beats the
+class EdgeStart(NamedTuple):
+    """One continuation start into a design from across a block edge."""
+
+    design: tuple  # grid index of the design started
+    source: tuple  # grid index of the design whose solution it started from
+    outcome: tuple  # (start, usable, height), as the blocks record their runs
+    seconds: float
+    iterations: int
+    improvement: tuple | None  # (checked result, raw) where it beats the design's own
+
+
+def _stitch_task(config, jobs, timeout=None, progress=None) -> list[EdgeStart]:
+    """Warm solves of one edge, with a checked result only where the start beats the
     design's solution ``current``. A start that reaches that solution again (higher only
     by the solver's tolerance) improves nothing: the design keeps its result. A start
     that raises, or whose solve and check run past ``timeout`` seconds, is dropped."""
@@ -547,8 +556,8 @@ def _stitch_task(config, jobs, timeout=None, progress=None) -> list:
                         improved = (result, best)
         except (DesignTimeout, Exception):
             continue
-        out.append((target, source, _outcome(solver, p, attempt),
-                    (attempt.solve_time, max(attempt.iterations, 0)), improved))
+        out.append(EdgeStart(target, source, _outcome(solver, p, attempt), attempt.solve_time,
+                             max(attempt.iterations, 0), improved))
     return out
 
 
