@@ -44,6 +44,8 @@ def run(*args, cwd=None):
     (["solve", "--preset", "seed-1dof", "--set", "leg.body_mass=inf", "--hip", "5"],
      "leg.body_mass: Input should be a finite number"),
     (["sweep", "--preset", "seed-1dof", "--hip", "1:1e308:1e-300"], "more than 100000 values"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "1e400"], "not a finite number"),
+    (["sweep", "--preset", "seed-1dof", "--hip", "1:1e400:1"], "must be finite numbers"),
     (["sweep", "--preset", "seed-1dof", "--hip", "5", "--timeout", "nan"],
      "nan is not a finite number"),
     (["sweep", "--preset", "seed-1dof", "--hip", "5", "--scheduler", ""],
@@ -76,6 +78,7 @@ def test_bad_files_and_folders_are_one_line_and_exit_2(tmp_path):
     (tmp_path / "a_file").write_text("")
     (tmp_path / "thesis").mkdir()
     (tmp_path / "thesis" / "chapter1.tex").write_text("mine")
+    (tmp_path / "linked").symlink_to(tmp_path / "thesis")
     before = sorted(p.name for p in tmp_path.iterdir())
     cases = [
         ((), "missing command"),
@@ -90,6 +93,11 @@ def test_bad_files_and_folders_are_one_line_and_exit_2(tmp_path):
         # A folder of the user's is refused, not replaced.
         (("solve", "--preset", "seed-1dof", "--hip", "5", "--out", "thesis"),
          "thesis holds files that this command does not write (chapter1.tex)"),
+        # Not the working folder (the scratch folder would sit inside it), nor a link.
+        (("fit-motor", "curve.csv", "--rotor-inertia", "1e-5", "--out", "."),
+         "must name a folder of its own"),
+        (("solve", "--preset", "seed-1dof", "--hip", "5", "--out", "linked"),
+         "must name a folder of its own"),
     ]
     for args, message in cases:
         proc = run(*args, cwd=tmp_path)

@@ -106,16 +106,15 @@ def staged_output(out: Path, products: tuple[str, ...]):
 
     A run that fails part-way leaves no half-written results behind. ``out`` replaces
     an earlier folder of the same ``products`` only: a folder holding anything else is
-    refused, before any work, rather than deleted.
+    refused (before the work, and again before it is replaced) rather than deleted, and
+    so are a link and the working folder or one above it.
     """
     out = Path(out)
-    if out.exists():
-        foreign = sorted(p.name for p in out.iterdir() if p.name not in products) \
-            if out.is_dir() else [out.name]
-        if foreign:
-            raise ActuoptError(f"{out} holds files that this command does not write "
-                               f"({', '.join(foreign[:3])}{', ...' if len(foreign) > 3 else ''}); "
-                               "choose another --out")
+    here = Path.cwd().resolve()
+    if out.is_symlink() or out.resolve() in (here, *here.parents):
+        raise ActuoptError(f"--out {out} must name a folder of its own, not a link or the "
+                           "working folder or one above it")
+    _refuse_foreign(out, products)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
@@ -123,12 +122,26 @@ def staged_output(out: Path, products: tuple[str, ...]):
         raise ActuoptError(f"cannot create {out}: {exc.strerror}") from None
     try:
         yield stage
+        _refuse_foreign(out, products)  # anything that arrived while the work ran
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
+    # The old folder is moved aside and deleted only once the new one is in place.
+    old = out.with_name(f".{out.name}.{os.getpid()}.old")
     if out.exists():
-        shutil.rmtree(out)
+        out.rename(old)
     stage.rename(out)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _refuse_foreign(out: Path, products: tuple[str, ...]):
+    if not out.exists():
+        return
+    foreign = sorted(p.name for p in out.iterdir() if p.name not in products)
+    if foreign:
+        more = ", ..." if len(foreign) > 3 else ""
+        raise ActuoptError(f"{out} holds files that this command does not write "
+                           f"({', '.join(foreign[:3])}{more}); choose another --out")
 
 
 def sweep_summary(sweep) -> dict:

@@ -54,11 +54,15 @@ def parse_range(text: str, what: str = "range") -> np.ndarray:
     text = str(text).strip()
     if re.fullmatch(_NUMBER, text):
         values = np.array([float(text)])
+        if not np.isfinite(values[0]):
+            raise ConfigError(f"{what} {text!r}: not a finite number")
     else:
         match = re.fullmatch(rf"({_NUMBER}):({_NUMBER}):({_NUMBER})", text)
         if not match:
             raise ConfigError(f"malformed {what} {text!r}: expected START:STOP:STEP or a number")
         start, stop, step = (float(g) for g in match.groups())
+        if not all(map(math.isfinite, (start, stop, step))):
+            raise ConfigError(f"{what} {text!r}: START, STOP and STEP must be finite numbers")
         if step <= 0:
             raise ConfigError(f"{what} {text!r}: STEP must be positive")
         if stop < start:
