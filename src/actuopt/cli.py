@@ -11,6 +11,15 @@ import click
 from actuopt.config import load_config, preset_data, preset_names
 from actuopt.errors import ActuoptError
 
+
+def _finite(ctx, param, value):
+    """Click callback: ``value`` unless it is NaN or infinite (Click's ranges let both
+    through)."""
+    if value is not None and not math.isfinite(value):
+        raise click.BadParameter(f"{value} is not a finite number", ctx=ctx, param=param)
+    return value
+
+
 config_options = [
     click.option("--preset", help="Preset name (see `actuopt presets`)."),
     click.option("--config", "config_file", type=click.Path(dir_okay=False),
@@ -26,7 +35,7 @@ engine_options = [
     click.option("--scheduler", metavar="tcp://HOST:PORT",
                  help="Run on the workers of this Dask distributed scheduler instead."),
     click.option("--timeout", type=click.FloatRange(min=0, min_open=True), metavar="SECONDS",
-                 callback=lambda ctx, param, value: _finite(value, "--timeout"),
+                 callback=_finite,
                  help="Record a design still solving after this long as failed."),
     click.option("--force", is_flag=True,
                  help="Start afresh in DIR even if it holds a sweep of another configuration."),
@@ -34,13 +43,6 @@ engine_options = [
                  help="Append one JSON line per design (and start/finish events) to FILE."),
     click.option("--quiet", is_flag=True, help="No progress bar."),
 ]
-
-
-def _finite(value, name):
-    """``value`` unless it is NaN or infinite (Click's ranges let both through)."""
-    if value is not None and not math.isfinite(value):
-        raise click.BadParameter(f"{value} is not a finite number", param_hint=name)
-    return value
 
 
 def _with(options):
@@ -186,7 +188,7 @@ def report(folder):
 @cli.command("fit-motor")
 @click.argument("csv_file", type=click.Path(dir_okay=False))
 @click.option("--rotor-inertia", type=click.FloatRange(min=0), required=True,
-              callback=lambda ctx, param, value: _finite(value, "--rotor-inertia"),
+              callback=_finite,
               help="Rotor inertia [kg*m^2].")
 @click.option("--out", type=click.Path(file_okay=False), required=True)
 def fit_motor(csv_file, rotor_inertia, out):
