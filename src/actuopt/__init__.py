@@ -1,24 +1,26 @@
-"""actuopt: choose the actuation of legged robots by trajectory optimization."""
+"""actuopt: choose the actuation of legged robots by trajectory optimization.
 
-__version__ = "0.1.0"
+The public names load lazily, so that ``actuopt --help`` does not import CasADi.
+"""
 
-from actuopt.config import Config, load_config, preset_names  # noqa: E402
-from actuopt.errors import ActuoptError, ConfigError  # noqa: E402
-from actuopt.solve import JumpResult, solve  # noqa: E402
-from actuopt.sweep import SweepResult, parse_range, run_sweep  # noqa: E402
+from actuopt.version import __version__
 
-
-def sweep(config: Config, hip, knee=None, progress=None):
-    """Sweep gear ratios; ``hip``/``knee`` are arrays or ``"START:STOP:STEP"`` strings.
-
-    Returns a pandas DataFrame with the columns of ``results.csv``; use
-    :func:`run_sweep` to keep every design's full solution as well.
-    """
-    hips = parse_range(hip, "hip range") if isinstance(hip, str) else hip
-    knees = parse_range(knee, "knee range") if isinstance(knee, str) else knee
-    return run_sweep(config, hips, knees, progress).table
+_PUBLIC = {
+    "ActuoptError": "actuopt.errors", "ConfigError": "actuopt.errors",
+    "Config": "actuopt.config", "load_config": "actuopt.config",
+    "preset_names": "actuopt.config",
+    "JumpProblem": "actuopt.problem", "solve": "actuopt.problem",
+    "JumpResult": "actuopt.result",
+    "SweepResult": "actuopt.sweep", "parse_range": "actuopt.sweep", "run_sweep": "actuopt.sweep",
+}
 
 
-__all__ = ["ActuoptError", "Config", "ConfigError", "JumpResult", "SweepResult",
-           "__version__", "load_config", "parse_range", "preset_names", "run_sweep",
-           "solve", "sweep"]
+def __getattr__(name):
+    if name in _PUBLIC:
+        import importlib
+
+        return getattr(importlib.import_module(_PUBLIC[name]), name)
+    raise AttributeError(f"module 'actuopt' has no attribute {name!r}")
+
+
+__all__ = sorted(_PUBLIC) + ["__version__"]

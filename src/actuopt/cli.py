@@ -67,7 +67,7 @@ def _engine(workers, scheduler, timeout, force, log_file, quiet) -> dict:
     if scheduler is not None and not scheduler.strip():
         raise ActuoptError("--scheduler needs an address, tcp://HOST:PORT")
     return dict(workers=workers, scheduler=scheduler, timeout=timeout, force=force,
-                monitor=SweepMonitor(bar=not quiet, log=log_file))
+                observer=SweepMonitor(bar=not quiet, log=log_file))
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -91,7 +91,7 @@ def presets():
 def solve(preset, config_file, overrides, hip, knee, out, no_figures):
     """Solve one design and write DIR/solution.json and its figures."""
     from actuopt.output import solution_record, staged_output, write_json
-    from actuopt.solve import solve as solve_design
+    from actuopt.problem import solve as solve_design
 
     config = load_config(preset, config_file, overrides)
     if config.leg.dof == 1 and knee is not None:
@@ -99,7 +99,7 @@ def solve(preset, config_file, overrides, hip, knee, out, no_figures):
     with staged_output(Path(out), ("solution.json", "figures")) as stage:
         result = solve_design(config, hip, knee)
         write_json(stage / "solution.json", solution_record(result, config))
-        if result["success"] and not no_figures:
+        if result.success and not no_figures:
             from actuopt.plots import design_figures
             design_figures(result, config, stage / "figures")
     _report_design(result)
@@ -107,15 +107,17 @@ def solve(preset, config_file, overrides, hip, knee, out, no_figures):
 
 
 def _report_design(result):
-    if not result["success"]:
-        click.echo(f"FAILED: {result['status']}")
+    if not result.success:
+        click.echo(f"FAILED: {result.status}")
         return
-    click.echo(f"height {result['height_m']:.4f} m (re-simulated open loop "
-               f"{result['resim_height_m']:.4f} m, error {100 * result['resim_error']:.2f}%; "
-               f"tracked {result['tracked_height_m']:.4f} m, feedback "
-               f"{100 * result['feedback_energy']:.2f}% of the work; check error "
-               f"{100 * result['check_error']:.2f}%), stance {result['stance_time_s']:.3f} s, "
-               f"flags: {result['flags'] or 'none'}")
+    check = result.check
+    flags = result.row()["flags"]
+    click.echo(f"height {result.height_m:.4f} m (re-simulated open loop "
+               f"{check.resim_height_m:.4f} m, error {100 * check.resim_error:.2f}%; "
+               f"tracked {check.tracked_height_m:.4f} m, feedback "
+               f"{100 * check.feedback_energy:.2f}% of the work; check error "
+               f"{100 * check.check_error:.2f}%), stance {result.stance_time_s:.3f} s, "
+               f"flags: {flags or 'none'}")
 
 
 @cli.command()
@@ -146,13 +148,13 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, **engine):
         result = run_and_write_sweep(config, hips, knees, Path(out), figures=not no_figures,
                                      **options)
     finally:
-        options["monitor"].close()
+        options["observer"].close()
     best = result.best
     if best is None:
         click.echo("no design solved")
     else:
-        knee_text = f", knee {best['knee_ratio']:g}" if config.leg.dof == 2 else ""
-        click.echo(f"best: hip {best['hip_ratio']:g}{knee_text}")
+        knee_text = f", knee {best.knee_ratio:g}" if config.leg.dof == 2 else ""
+        click.echo(f"best: hip {best.hip_ratio:g}{knee_text}")
         _report_design(best)
     click.echo(f"wrote {out}/results.csv, {out}/summary.json")
 
@@ -172,7 +174,7 @@ def run(out, no_figures, **engine):
     try:
         text = run_default_study(Path(out), figures=not no_figures, **options)
     finally:
-        options["monitor"].close()
+        options["observer"].close()
     click.echo(text)
 
 

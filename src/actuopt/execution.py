@@ -34,8 +34,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Callable, Iterator
 
-from actuopt.errors import ActuoptError
-from actuopt.guard import one_line
+from actuopt.errors import ActuoptError, one_line
 
 RETRIES = 2
 _POLL_S = 0.2
@@ -115,7 +114,7 @@ def _call_local(func, args, task_id):
     _events.put(("start", task_id, os.getpid()))
 
     def report(done, total, result):
-        _events.put(("design", task_id, bool(result["success"])))
+        _events.put(("design", task_id, bool(result.success)))
 
     return func(*args, progress=report), worker_name()
 
@@ -198,7 +197,7 @@ def _run_here(func, tasks, on_design):
     for task in tasks:
         def report(done, total, result, task_id=task.id):
             if on_design:
-                on_design(task_id, bool(result["success"]))
+                on_design(task_id, bool(result.success))
 
         try:
             value = func(*task.args, progress=report)

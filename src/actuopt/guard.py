@@ -7,14 +7,13 @@ failed result with its reason, so that the rest of its batch goes on.
 from __future__ import annotations
 
 import contextlib
-import math
 import signal
 import threading
 import time
 
 import numpy as np
 
-from actuopt.solve import UNCHECKED, JumpResult, failed_design
+from actuopt.errors import one_line
 
 # After the deadline the alarm repeats at this period. CasADi turns an exception raised
 # inside an Ipopt solve into a stop of that solve ("NonIpopt_Exception_Thrown") and
@@ -71,29 +70,19 @@ def deadline(seconds: float | None):
         raise DesignTimeout(reason)
 
 
-def failed_result(hip, knee, reason: str, solve_time: float = 0.0) -> JumpResult:
-    """A design that failed outright: no height, its reason in ``status`` and ``error``
-    (``error`` marks a design that raised, timed out or returned non-finite numbers)."""
-    return failed_design(status=f"failed: {reason}", message=reason, hip_ratio=float(hip),
-                         knee_ratio=math.nan if knee is None else float(knee), starts=0,
-                         iterations=0, solve_time_s=float(solve_time), start_heights={},
-                         artefact="", error=reason, **UNCHECKED)
-
-
-def nonfinite_reason(result: JumpResult) -> str | None:
+def nonfinite_reason(result) -> str | None:
     """Why a successful result cannot be trusted, if one of its numbers is not finite."""
-    if not result["success"]:
+    if not result.success:
         return None
     for key in _FINITE_KEYS:
-        if not np.isfinite(result[key]):
+        if not np.isfinite(getattr(result, key)):
             return f"non-finite {key}"
     for key in ("angles", "torque", "ground_force"):
-        if key in result and not np.all(np.isfinite(np.asarray(result[key], float))):
+        if not np.all(np.isfinite(np.asarray(getattr(result.trajectory, key), float))):
             return f"non-finite {key}"
     return None
 
 
-def one_line(exc: BaseException) -> str:
-    """An exception as one short line: its type and the first line of its message."""
-    text = str(exc).strip().splitlines()
-    return f"{type(exc).__name__}: {text[0][:200]}" if text else type(exc).__name__
+def failure_reason(exc: BaseException) -> str:
+    """Why a design failed: the timeout, or the exception in one line."""
+    return str(exc) if isinstance(exc, DesignTimeout) else one_line(exc)

@@ -8,18 +8,16 @@ import math
 import os
 import shutil
 import tempfile
+from collections import Counter
 from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
 
-from actuopt import __version__
 from actuopt.config import Config
 from actuopt.errors import ActuoptError
-
-SERIES = ("t", "angles", "rates", "torque", "joint_speed", "motor_speed", "motor_torque",
-          "ground_force_t", "ground_force", "control_t", "controls", "hip_height", "foot_x",
-          "com_height", "com_velocity")
+from actuopt.result import Artefact, Flag
+from actuopt.version import __version__
 
 
 def _plain(value):
@@ -40,18 +38,13 @@ def _plain(value):
 
 
 def solution_record(result, config: Config) -> dict:
-    from actuopt.solve import ROW_KEYS
-
-    record = {k: result.get(k) for k in ROW_KEYS}
-    record.update(success=result["success"], message=result.get("message", ""),
-                  start_heights=result.get("start_heights", {}))
-    if result["success"]:
-        record["series"] = {k: result[k] for k in SERIES}
-        record["series_units"] = {
-            "t": "s", "angles": "rad from horizontal (thigh, shank)", "rates": "rad/s",
-            "torque": "N*m at the joint", "joint_speed": "rad/s", "motor_speed": "rad/s",
-            "motor_torque": "N*m at the motor", "ground_force": "N", "hip_height": "m",
-            "foot_x": "m from the rail", "com_height": "m", "com_velocity": "m/s (vertical)"}
+    """``solution.json``: the design's row, its state, its stance series with their units."""
+    record = result.row()
+    record.update(success=result.success, message=result.message, error=result.error,
+                  start_heights=result.start_heights)
+    if result.trajectory is not None:
+        record["series"] = result.trajectory.series()
+        record["series_units"] = result.trajectory.units()
     record["config"] = config.model_dump(mode="json")
     record["version"] = __version__
     return _plain(record)
@@ -159,25 +152,20 @@ def sweep_summary(sweep) -> dict:
         "fingerprint": sweep.config.fingerprint(),
         "config": sweep.config.model_dump(mode="json"),
     }
-    keys = ("hip_ratio", "knee_ratio", "height_m", "takeoff_velocity_mps", "stance_time_s",
-            "resim_height_m", "resim_error", "tracked_height_m", "feedback_energy", "check_error",
-            "refined_height_m", "refined_check_error",
-            "checked_height_m", "flags", "artefact", "status")
     if best is not None:
         # `best`: the optimizer's best height; `best_checked`: the best height that
         # passed its re-simulation check (after refinement), the answer to rely on.
-        summary["best"] = {k: best.get(k) for k in keys}
+        summary["best"] = best.row()
         checked = sweep.best_checked
-        summary["best_checked"] = None if checked is None else {k: checked.get(k) for k in keys}
+        summary["best_checked"] = None if checked is None else checked.row()
         summary["checked_designs"] = int(table["checked_height_m"].notna().sum())
-        flagged = {}
-        for flags in ok["flags"].fillna(""):
-            for flag in filter(None, flags.split(";")):
-                flagged[flag] = flagged.get(flag, 0) + 1
-        summary["flag_counts"] = flagged
-        artefacts = {}
-        for kinds in ok["artefact"].fillna(""):
-            for kind in filter(None, kinds.split(";")):
-                artefacts[kind] = artefacts.get(kind, 0) + 1
-        summary["artefact_counts"] = artefacts
+        solved = [r for r in sweep.results.values() if r.success]
+        summary["flag_counts"] = _counts(Flag, (r.flags for r in solved))
+        summary["artefact_counts"] = _counts(Artefact, (r.diagnosis.artefact for r in solved))
     return summary
+
+
+def _counts(kinds, sets) -> dict[str, int]:
+    """How many of ``sets`` hold each name of ``kinds``."""
+    counts = Counter(kind.value for names in sets for kind in kinds if kind in names)
+    return dict(counts)

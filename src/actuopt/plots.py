@@ -14,6 +14,7 @@ from matplotlib import animation  # noqa: E402
 from actuopt.config import Config  # noqa: E402
 from actuopt.model import GRAVITY, PARAMETERS  # noqa: E402
 from actuopt.motor import envelope_polygon  # noqa: E402
+from actuopt.result import WARNING_FLAGS, flagged  # noqa: E402
 from actuopt.task import JumpTask  # noqa: E402
 
 # One look for every figure (and the HTML report): hip and knee colours, envelope shading.
@@ -49,7 +50,7 @@ def height_curve(table, path, title=""):
     if len(unchecked) and len(unchecked) < len(ok):
         ax.plot(unchecked["hip_ratio"], unchecked["height_m"], ".", color="0.5",
                 label="failed the re-simulation check")
-    flagged = ok[ok["flags"].str.contains("no_jump|double_jump|multimodal", na=False)]
+    flagged = ok[flagged(ok["flags"], WARNING_FLAGS)]
     ax.plot(flagged["hip_ratio"], flagged["height_m"], "o", mfc="none", color="k",
             label="flagged")
     failed = table[~table["success"]]
@@ -88,7 +89,7 @@ def height_map(table, contour_path, surface_path, title=""):
         fig.colorbar(filled, ax=ax, label="jump height [m]")
     lo, hi = max(hips.min(), knees.min()), min(hips.max(), knees.max())
     ax.plot([lo, hi], [lo, hi], "k:", label="equal ratios")
-    flagged = ok[ok["flags"].str.contains("no_jump|double_jump|multimodal", na=False)]
+    flagged = ok[flagged(ok["flags"], WARNING_FLAGS)]
     ax.plot(flagged["hip_ratio"], flagged["knee_ratio"], "o", mfc="none", color="w", ms=5,
             label="flagged")
     failed = table[~table["success"]]
@@ -123,8 +124,8 @@ def torque_speed(result, config: Config, path):
     motor = task.motor
     names = _joint_names(task.dof)
     fig, axes = plt.subplots(1, len(names), figsize=(6 * len(names), 4.5), squeeze=False)
-    gears = [result["hip_ratio"]] + ([result["knee_ratio"]] if task.dof == 2 else [])
-    t = np.asarray(result["control_t"])
+    gears = [result.hip_ratio] + ([result.knee_ratio] if task.dof == 2 else [])
+    t = np.asarray(result.trajectory.control_t)
     for j, (ax, name) in enumerate(zip(axes[0], names)):
         gear = gears[j]
         side = motor.joint_side(gear)
@@ -135,8 +136,8 @@ def torque_speed(result, config: Config, path):
         if config.motor.envelope == "line":
             w, tau = envelope_polygon(gear, motor, "line", task.line_sides[j])
             ax.fill(w, tau, color=LINE_SHADE, label="with the voltage band")
-        speed = np.asarray(result["control_joint_speed"])[j]
-        torque = np.asarray(result["controls"])[j]
+        speed = np.asarray(result.trajectory.control_joint_speed)[j]
+        torque = np.asarray(result.trajectory.controls)[j]
         points = ax.scatter(speed, torque, c=t, cmap=JOINT_MAPS[name], s=14, zorder=3)
         fig.colorbar(points, ax=ax, label="time [s]")
         ax.set_xlim(-span_w, span_w)
@@ -152,14 +153,14 @@ def torque_speed(result, config: Config, path):
 
 def time_series(result, path):
     """Torques, joint speeds and ground force over the stance (Fig. 16)."""
-    dof = np.atleast_2d(result["angles"]).shape[0]
+    dof = np.atleast_2d(result.trajectory.angles).shape[0]
     fig, axes = plt.subplots(4, 1, figsize=(7, 9), sharex=True)
     for j, name in enumerate(_joint_names(dof)):
         colour = JOINT_COLOURS[name]
-        axes[0].plot(result["t"], np.degrees(np.atleast_2d(result["angles"])[j]), color=colour, label=name)
-        axes[1].plot(result["control_t"], np.atleast_2d(result["controls"])[j], color=colour, label=name)
-        axes[2].plot(result["t"], np.atleast_2d(result["joint_speed"])[j], color=colour, label=name)
-    axes[3].plot(result["ground_force_t"], result["ground_force"], color="0.2")
+        axes[0].plot(result.trajectory.t, np.degrees(np.atleast_2d(result.trajectory.angles)[j]), color=colour, label=name)
+        axes[1].plot(result.trajectory.control_t, np.atleast_2d(result.trajectory.controls)[j], color=colour, label=name)
+        axes[2].plot(result.trajectory.t, np.atleast_2d(result.trajectory.joint_speed)[j], color=colour, label=name)
+    axes[3].plot(result.trajectory.ground_force_t, result.trajectory.ground_force, color="0.2")
     axes[0].set_ylabel("angle from\nhorizontal [deg]")
     axes[1].set_ylabel("joint torque [N·m]")
     axes[2].set_ylabel("joint speed [rad/s]")
@@ -168,8 +169,8 @@ def time_series(result, path):
     for ax in axes:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    knee = f", knee {result['knee_ratio']:g}" if dof == 2 else ""
-    axes[0].set_title(f"hip {result['hip_ratio']:g}{knee}: {result['height_m']:.3f} m")
+    knee = f", knee {result.knee_ratio:g}" if dof == 2 else ""
+    axes[0].set_title(f"hip {result.hip_ratio:g}{knee}: {result.height_m:.3f} m")
     _save(fig, path)
 
 
@@ -177,16 +178,16 @@ def jump_frames(result, config: Config, fps=30):
     """Leg key points over stance (from the solution) and flight (projectile, frozen pose)."""
     task = JumpTask(config)
     model = task.model
-    knee = None if task.dof == 1 else result["knee_ratio"]
-    p = task.parameters(result["hip_ratio"], knee)
+    knee = None if task.dof == 1 else result.knee_ratio
+    p = task.parameters(result.hip_ratio, knee)
     mp = p[: len(PARAMETERS)]
-    t_stance = np.asarray(result["t"])
+    t_stance = np.asarray(result.trajectory.t)
     frame_t = np.arange(0, t_stance[-1], 1 / fps)
-    angles = np.vstack([np.interp(frame_t, t_stance, row) for row in np.atleast_2d(result["angles"])])
+    angles = np.vstack([np.interp(frame_t, t_stance, row) for row in np.atleast_2d(result.trajectory.angles)])
     frames = [np.array(model.points(angles[:, i], 0.0, mp)) for i in range(len(frame_t))]
-    vz = max(result["takeoff_velocity_mps"], 0.0)
+    vz = max(result.takeoff_velocity_mps, 0.0)
     flight = 2 * vz / GRAVITY
-    last = np.array(model.points(np.atleast_2d(result["angles"])[:, -1], 0.0, mp))
+    last = np.array(model.points(np.atleast_2d(result.trajectory.angles)[:, -1], 0.0, mp))
     for s in np.arange(1 / fps, flight, 1 / fps):
         rise = vz * s - 0.5 * GRAVITY * s**2
         frames.append(last + np.array([[0.0], [rise]]))
@@ -211,7 +212,7 @@ def animate_jump(result, config: Config, path, fps=30):
         pts = frames[i]
         leg.set_data(pts[0], pts[1])
         body.set_data([pts[0, 0]], [pts[1, 0]])
-        label.set_text(f"height {result['height_m']:.3f} m   frame {i + 1}/{len(frames)}")
+        label.set_text(f"height {result.height_m:.3f} m   frame {i + 1}/{len(frames)}")
         return leg, body, label
 
     movie = animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)

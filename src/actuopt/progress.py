@@ -20,8 +20,31 @@ from tqdm import tqdm
 from actuopt.errors import ActuoptError
 
 
-class SweepMonitor:
-    """Receives a sweep's events (see :func:`actuopt.sweep.run_sweep`)."""
+class SweepObserver:
+    """What a sweep tells as it runs (:func:`actuopt.sweep.run_sweep`); this one hears
+    nothing. Subclasses override the events they want."""
+
+    def started(self, *, total: int, stored: int, batches: int, failed: int, backend: str):
+        """The sweep starts: ``total`` designs, ``stored`` of them found in its store."""
+
+    def design(self, batch: str, success: bool):
+        """One design of ``batch`` finished its first pass (before its batch ends)."""
+
+    def retry(self, batch: str, reason: str):
+        """``batch`` is run again (its worker died)."""
+
+    def lost(self, task: str, reason: str):
+        """A task after the batches (edges, refinements) failed as a whole."""
+
+    def batch(self, batch: str, results, worker: str, error: str | None):
+        """``batch`` completed (``error``: it failed as a whole) with these results."""
+
+    def finished(self, table, elapsed_s: float):
+        """The sweep's table is complete."""
+
+
+class SweepMonitor(SweepObserver):
+    """A progress bar on the terminal and a JSON-lines event log."""
 
     def __init__(self, bar: bool = True, log: str | Path | None = None, name: str = ""):
         self._show_bar = bar and sys.stderr.isatty()
@@ -62,10 +85,10 @@ class SweepMonitor:
     def batch(self, batch: str, results, worker: str, error: str | None):
         self._bar.update(len(results) - self._reported.pop(batch, 0))
         for result in results:
-            self._failed += not result["success"]
-            self._emit("design", hip=result["hip_ratio"], knee=result["knee_ratio"],
-                       success=bool(result["success"]), height_m=result["height_m"],
-                       status=result["status"], solve_time_s=result["solve_time_s"],
+            self._failed += not result.success
+            self._emit("design", hip=result.hip_ratio, knee=result.knee_ratio,
+                       success=bool(result.success), height_m=result.height_m,
+                       status=result.status, solve_time_s=result.solve_time_s,
                        worker=worker, batch=batch)
         self._show_failures()
 

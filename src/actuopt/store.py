@@ -2,25 +2,26 @@
 
 Each finished batch is written in one SQLite transaction (write-ahead log), so a crash
 at any moment leaves the store holding whole batches only. Designs are keyed by their
-gear ratios; each row keeps the design's result, its raw solution and the outcomes of
-its starts (pickled, zlib-compressed), which is all the post-phases and the written
-products need. A meta table holds the configuration's fingerprint, which a resumed
-sweep must match.
+gear ratios; each row keeps the design's :class:`~actuopt.result.JumpResult` (with its
+solution and the outcomes of its starts; pickled, zlib-compressed), which is all the
+post-phases and the written products need. A meta table holds the configuration's
+fingerprint, which a resumed sweep must match, and the version of the result schema
+the rows were written with: a store of another schema is refused.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import pickle
 import sqlite3
 import time
 import zlib
 from pathlib import Path
 
-from actuopt import __version__
 from actuopt.config import Config
 from actuopt.errors import ActuoptError
+from actuopt.result import SCHEMA_VERSION, design_key
+from actuopt.version import __version__
 
 STORE_NAME = "store.sqlite"
 _SCHEMA = """
@@ -32,16 +33,20 @@ CREATE TABLE IF NOT EXISTS designs (
     worker TEXT NOT NULL,
     finished_at REAL NOT NULL,
     success INTEGER NOT NULL,
-    payload BLOB NOT NULL,       -- zlib(pickle((result, raw, outcomes)))
+    payload BLOB NOT NULL,       -- zlib(pickle(JumpResult))
     PRIMARY KEY (hip, knee)
 );
 """
 
 
-def design_key(hip, knee) -> tuple[float, float]:
-    """The store's key of a design: its ratios rounded as the grid rounds them."""
-    knee = -1.0 if knee is None or (isinstance(knee, float) and math.isnan(knee)) else knee
-    return round(float(hip), 10), round(float(knee), 10)
+def _row_key(key: tuple) -> tuple[float, float]:
+    """A design key as the table's key: knee -1 for a 1DoF leg."""
+    hip, knee = key
+    return hip, -1.0 if knee is None else knee
+
+
+def _key_of_row(hip: float, knee: float) -> tuple:
+    return design_key(hip, None if knee == -1.0 else knee)
 
 
 class SweepStore:
@@ -69,12 +74,18 @@ class SweepStore:
         if force:  # whatever the file holds, even if it is not a store
             remove_store(folder)
         store = cls(folder)
-        stored = store.meta().get("fingerprint")
-        fingerprint = config.fingerprint()
-        if stored is not None and stored != fingerprint:
+        meta = store.meta()
+        stored = meta.get("fingerprint")
+        if stored is not None and stored != config.fingerprint():
             store.close()
             raise ActuoptError(f"{folder} holds a sweep of a different configuration "
                                f"(fingerprint {stored}); use --force to start afresh")
+        schema = meta.get("schema", "1")
+        if stored is not None and schema != str(SCHEMA_VERSION):
+            store.close()
+            raise ActuoptError(f"{folder} holds a sweep stored by another version of actuopt "
+                               f"(result schema {schema}, this one writes "
+                               f"{SCHEMA_VERSION}); use --force to start afresh")
         if stored is None:
             store.reset(config)
         return store
@@ -85,6 +96,7 @@ class SweepStore:
             self._db.execute("DELETE FROM designs")
             self._db.execute("DELETE FROM meta")
             self._set_meta(fingerprint=config.fingerprint(), version=__version__,
+                           schema=str(SCHEMA_VERSION),
                            created_at=repr(time.time()),
                            config=json.dumps(config.model_dump(mode="json"), sort_keys=True))
 
@@ -98,32 +110,30 @@ class SweepStore:
     def meta(self) -> dict:
         return dict(self._db.execute("SELECT key, value FROM meta"))
 
-    def solved_keys(self) -> set[tuple[float, float]]:
-        return {(hip, knee) for hip, knee in self._db.execute("SELECT hip, knee FROM designs")}
-
     def count(self) -> int:
         return self._db.execute("SELECT COUNT(*) FROM designs").fetchone()[0]
 
-    def add_batch(self, batch: str, worker: str, designs):
-        """Store one batch's designs, ``(result, raw, outcomes)`` each, in one transaction.
+    def add_batch(self, batch: str, worker: str, results):
+        """Store one batch's results in one transaction.
 
         A design already stored (a batch run twice after a lost worker) keeps its first row.
         """
         now = time.time()
-        rows = [(*design_key(result["hip_ratio"], result["knee_ratio"]), batch, worker, now,
-                 int(bool(result["success"])), _pack((result, raw, outcomes)))
-                for result, raw, outcomes in designs]
+        rows = [(*_row_key(design_key(r.hip_ratio, r.knee_ratio)), batch, worker, now,
+                 int(bool(r.success)), _pack(r)) for r in results]
         with self._transaction():
             self._db.executemany("INSERT OR IGNORE INTO designs VALUES (?, ?, ?, ?, ?, ?, ?)",
                                  rows)
 
     def load(self, keys) -> dict:
-        """``{key: (result, raw, outcomes)}`` for the stored designs among ``keys``."""
+        """``{design key: JumpResult}`` for the stored designs among ``keys``
+        (:func:`actuopt.result.design_key`)."""
         wanted = set(keys)
         found = {}
         for hip, knee, payload in self._db.execute("SELECT hip, knee, payload FROM designs"):
-            if (hip, knee) in wanted:
-                found[(hip, knee)] = _unpack(payload)
+            key = _key_of_row(hip, knee)
+            if key in wanted:
+                found[key] = _unpack(payload)
         return found
 
     def close(self):

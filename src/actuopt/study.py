@@ -60,10 +60,10 @@ def open_sweep_folder(out: Path, config: Config, force=False) -> SweepStore:
     return store
 
 
-def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, progress=None,
-                        workers=None, *, scheduler: str | None = None,
+def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, *,
+                        workers=None, scheduler: str | None = None,
                         backend: Backend | None = None, timeout: float | None = None,
-                        force=False, monitor=None) -> SweepResult:
+                        force=False, observer=None) -> SweepResult:
     """Sweep into folder ``out``, resuming the designs its store holds; write the products.
 
     Each batch is stored as it completes, so a sweep that is killed resumes where it was.
@@ -74,8 +74,8 @@ def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, pr
         store = open_sweep_folder(out, config, force)
         try:
             store.record_grid(hips, knees)
-            result = run_sweep(config, hips, knees, progress, backend=backend, store=store,
-                               timeout=timeout, monitor=monitor)
+            result = run_sweep(config, hips, knees, backend=backend, store=store,
+                               timeout=timeout, observer=observer)
         finally:
             store.close()
         write_sweep(result, Path(out), figures)
@@ -87,8 +87,11 @@ def run_and_write_sweep(config: Config, hips, knees, out: Path, figures=True, pr
 
 # The paper's studies (Sec. IV): 1DoF 1:40 step 0.5 (Fig. 10; the paper's text says
 # 0 to 40 step 1, its code sweeps 0.5 steps); 2DoF coarse 1:30:2 then fine 7:15:0.5.
-# A fine grid given as "around:NAME" is centred (+-4, step 0.5) on the best checked
-# design of study NAME, as the paper centred its fine grid on its coarse optimum.
+# A fine grid given as "around:NAME" is centred (+-FINE_GRID_HALF_WIDTH, step
+# FINE_GRID_STEP) on the best checked design of study NAME, as the paper centred its
+# fine grid on its coarse optimum.
+FINE_GRID_HALF_WIDTH = 4.0
+FINE_GRID_STEP = 0.5
 STUDIES = [
     ("seed-1dof", "seed-1dof", [], "1:40:0.5", None),
     ("seed-1dof-payload", "seed-1dof", ["leg.body_mass=1.315"], "1:40:0.5", None),
@@ -105,27 +108,27 @@ STUDIES = [
 
 
 def _ratio(result) -> str:
-    if np.isnan(result["knee_ratio"]):
-        return f"{result['hip_ratio']:g}"
-    return f"{result['hip_ratio']:g}/{result['knee_ratio']:g}"
+    if np.isnan(result.knee_ratio):
+        return f"{result.hip_ratio:g}"
+    return f"{result.hip_ratio:g}/{result.knee_ratio:g}"
 
 
 def _best_text(sweep: SweepResult) -> str:
     best, checked = sweep.best, sweep.best_checked
     if best is None:
         return "no design solved"
-    text = (f"best {_ratio(best):>9s} {best['height_m']:.3f} m "
-            f"(check error {100 * best['check_error']:.1f}%)")
+    text = (f"best {_ratio(best):>9s} {best.height_m:.3f} m "
+            f"(check error {100 * best.check.check_error:.1f}%)")
     n = int(sweep.table["checked_height_m"].notna().sum())
     if checked is None:
         return text + f"; no design passed the {100 * sweep.config.solver.accuracy:g}% check"
-    return text + (f"; best checked {_ratio(checked)} {checked['checked_height_m']:.3f} m "
+    return text + (f"; best checked {_ratio(checked)} {checked.diagnosis.checked_height_m:.3f} m "
                    f"({n}/{len(sweep.table)} designs checked)")
 
 
-def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES, *,
+def run_default_study(out: Path, figures=True, studies=STUDIES, *,
                       workers=None, scheduler=None, timeout=None, force=False,
-                      monitor=None) -> str:
+                      observer=None) -> str:
     """Run the paper's studies under both conventions; return the text summary.
 
     Each study is a resumable sweep folder ``out/NAME``; ``summary.txt`` comes last.
@@ -141,11 +144,11 @@ def run_default_study(out: Path, figures=True, progress=None, studies=STUDIES, *
             config = config.model_copy(update={"name": name})
             hips, knees = (_grid(text, found, joint) if text else None
                            for text, joint in ((hip, "hip_ratio"), (knee, "knee_ratio")))
-            if monitor:
-                monitor.name = name
-            result = run_and_write_sweep(config, hips, knees, out / name, figures, progress,
+            if observer is not None:
+                observer.name = name
+            result = run_and_write_sweep(config, hips, knees, out / name, figures,
                                          backend=backend, timeout=timeout, force=force,
-                                         monitor=monitor)
+                                         observer=observer)
             found[name] = result
             lines.append(f"{name:26s} {_best_text(result)}")
     finally:
@@ -163,9 +166,9 @@ def _grid(text: str, found: dict, joint: str):
         return parse_range(text)
     centre = found[text.removeprefix("around:")]
     best = centre.best_checked or centre.best
-    middle = best[joint]
-    low = max(0.5, middle - 4.0)
-    return parse_range(f"{low:g}:{low + 8.0:g}:0.5")
+    middle = getattr(best, joint)
+    low = max(FINE_GRID_STEP, middle - FINE_GRID_HALF_WIDTH)
+    return parse_range(f"{low:g}:{low + 2 * FINE_GRID_HALF_WIDTH:g}:{FINE_GRID_STEP:g}")
 
 
 # Pairs of studies set side by side: (seed formulation, the one compared with it).
@@ -184,9 +187,9 @@ def _comparison(found: dict) -> list[str]:
         b = found[physical].best_checked or found[physical].best
         if a is None or b is None:
             continue
-        height_b = b["checked_height_m"] if b["checked_height_m"] == b["checked_height_m"] else b["height_m"]
+        height_b = b.diagnosis.checked_height_m if b.passed else b.height_m
         change = "the same" if _ratio(a) == _ratio(b) else f"{_ratio(b)} instead of {_ratio(a)}"
         lines.append(f"{physical} vs {seed}: best ratio {change}; height "
-                     f"{height_b:.3f} m vs {a['height_m']:.3f} m "
-                     f"({100 * (height_b / a['height_m'] - 1):+.0f}%)")
+                     f"{height_b:.3f} m vs {a.height_m:.3f} m "
+                     f"({100 * (height_b / a.height_m - 1):+.0f}%)")
     return lines

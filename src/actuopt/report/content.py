@@ -18,17 +18,14 @@ import pandas as pd
 from actuopt.config import Config, build_config
 from actuopt.errors import ActuoptError
 from actuopt.motor import catalog, envelope_polygon
+from actuopt.result import WARNING_FLAGS, Flag, flagged, report_columns, text_columns
 from actuopt.report.series import DesignSeries, read_series, series_index
 
 # A design is within reach of the best when it loses at most this share of height.
 NEAR_BEST = 0.01
 NEXT_BEST_COUNT = 5
-# Flags that mark a design as suspicious in the plots (as in the PNG figures).
-WARNING_FLAGS = ("no_jump", "double_jump", "multimodal")
-TABLE_COLUMNS = ("hip_ratio", "knee_ratio", "height_m", "checked_height_m", "resim_height_m",
-                 "resim_error", "tracked_height_m", "feedback_energy", "check_error",
-                 "refined_height_m", "takeoff_velocity_mps", "stance_time_s",
-                 "bang_bang_fraction", "status", "flags", "artefact")
+TABLE_COLUMNS = tuple(report_columns())  # the columns the page carries
+WARNING_NAMES = ", ".join(f.value for f in Flag if f in WARNING_FLAGS)
 
 
 @dataclass
@@ -64,9 +61,10 @@ def read_sweep_folder(folder: Path) -> SweepFolder:
         raise ActuoptError(f"not a sweep folder: {folder} (no results.csv)")
     if not (folder / "summary.json").is_file():
         raise ActuoptError(f"not a sweep folder: {folder} (no summary.json)")
-    text_columns = ("status", "flags", "artefact")
-    table = pd.read_csv(folder / "results.csv", dtype={c: str for c in text_columns})
-    for column in text_columns:
+    header = pd.read_csv(folder / "results.csv", nrows=0).columns
+    text = [c for c in text_columns() if c in header]
+    table = pd.read_csv(folder / "results.csv", dtype={c: str for c in text})
+    for column in text:
         table[column] = table[column].fillna("")
     table["success"] = ~table["status"].str.startswith("failed")
     for column in TABLE_COLUMNS:  # a folder written by an older version lacks some
@@ -184,10 +182,10 @@ def answer_sentences(sweep: SweepFolder) -> list[str]:
         lines.append(f"{len(near)} design{'s' if len(near) != 1 else ''} within "
                      f"{100 * NEAR_BEST:g}% of the best: " + span_text(near, dof) + ".")
     failed = int((~table["success"]).sum())
-    flagged = table["flags"].str.contains("|".join(WARNING_FLAGS), regex=True).sum()
-    if failed or flagged:
+    warned = sum(flagged(table["flags"], WARNING_FLAGS))
+    if failed or warned:
         lines.append(f"{failed} design{'s' if failed != 1 else ''} failed to solve; "
-                     f"{int(flagged)} flagged ({', '.join(WARNING_FLAGS)}).")
+                     f"{int(warned)} flagged ({WARNING_NAMES}).")
     return lines
 
 
@@ -296,7 +294,7 @@ def sweep_page_data(sweep: SweepFolder) -> dict:
     best = int(order.index[0]) if len(order) else None
     columns = {c: _column(table[c]) for c in TABLE_COLUMNS}
     columns["success"] = table["success"].astype(bool).tolist()
-    columns["warning"] = table["flags"].str.contains("|".join(WARNING_FLAGS)).tolist()
+    columns["warning"] = flagged(table["flags"], WARNING_FLAGS)
     index = (series_index(sweep.series, table["hip_ratio"], table["knee_ratio"])
              if sweep.series is not None else [None] * len(table))
     return {

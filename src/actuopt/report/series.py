@@ -10,11 +10,12 @@ fits the report's size budget. The report needs only this file, ``results.csv`` 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from actuopt.result import design_key
 
 SAMPLES = 48
 FILE_NAME = "series.npz"
@@ -75,17 +76,17 @@ def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
     from actuopt.model import PARAMETERS
 
     dof = task.dof
-    knee = None if dof == 1 else result["knee_ratio"]
-    model_parameters = task.parameters(result["hip_ratio"], knee)[: len(PARAMETERS)]
-    t = _resample(np.asarray(result["t"], float), samples)
-    per_joint = [np.atleast_2d(result[key])[j] for key in ("angles", "joint_speed", "torque")
+    knee = None if dof == 1 else result.knee_ratio
+    model_parameters = task.parameters(result.hip_ratio, knee)[: len(PARAMETERS)]
+    t = _resample(np.asarray(result.trajectory.t, float), samples)
+    per_joint = [np.atleast_2d(getattr(result.trajectory, key))[j] for key in ("angles", "joint_speed", "torque")
                  for j in range(dof)]
-    angles = np.vstack([_resample(row, samples) for row in np.atleast_2d(result["angles"])])
+    angles = np.vstack([_resample(row, samples) for row in np.atleast_2d(result.trajectory.angles)])
     # points(angles, foot height 0, p): columns hip, knee, foot; rows x, y.
     points = np.array(task.model.points.map(samples)(angles, 0.0, model_parameters))
     hip_y, knee_x, knee_y, foot_x = (points[1, 0::3], points[0, 1::3], points[1, 1::3],
                                      points[0, 2::3])
-    force = np.interp(t, result["ground_force_t"], result["ground_force"])
+    force = np.interp(t, result.trajectory.ground_force_t, result.trajectory.ground_force)
     rows = [t] + [_resample(row, samples) for row in per_joint]
     return np.vstack(rows + [force, hip_y, knee_x, knee_y, foot_x])
 
@@ -101,10 +102,10 @@ def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
     scales = np.ones((count, len(rows)), np.float32)
     codes = np.zeros((count, len(rows), samples), np.int16)
     solved = np.zeros(count, bool)
-    by_ratios = {_ratios(r["hip_ratio"], r["knee_ratio"]): r for r in sweep.results.values()}
+    by_ratios = {design_key(r.hip_ratio, r.knee_ratio): r for r in sweep.results.values()}
     for i, (hip, knee) in enumerate(zip(table["hip_ratio"], table["knee_ratio"])):
-        result = by_ratios.get(_ratios(hip, knee))
-        if result is None or not result["success"]:
+        result = by_ratios.get(design_key(hip, knee))
+        if result is None or not result.success:
             continue
         scales[i], codes[i] = quantize(design_rows(result, task, samples))
         solved[i] = True
@@ -128,12 +129,9 @@ def read_series(folder: Path) -> DesignSeries | None:
                             data["knee_ratio"], data["solved"], data["scales"], data["codes"])
 
 
-def _ratios(hip, knee) -> tuple:
-    """A design's gear ratios as a dictionary key (1DoF designs have a NaN knee)."""
-    return (round(float(hip), 9), None if math.isnan(knee) else round(float(knee), 9))
 
 
 def series_index(series: DesignSeries, hips, knees) -> list[int | None]:
     """For each table row (hip, knee), its index in ``series`` (None if it has none)."""
-    where = {_ratios(h, k): i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))}
-    return [where.get(_ratios(h, k)) for h, k in zip(hips, knees)]
+    where = {design_key(h, k): i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))}
+    return [where.get(design_key(h, k)) for h, k in zip(hips, knees)]

@@ -1,0 +1,106 @@
+"""Sweeps over gear-ratio grids, robust to local optima and checked for accuracy.
+
+The grid's hip rows are split into batches (:mod:`.grid`), each solved by a block
+(:mod:`.block`: the multistart strategy of :mod:`.strategies` plus continuation from
+the neighbours, forward and backward). Designs on batch edges then get continuation
+starts from across the edge (:mod:`.edges`); cross-design flags, refinement of
+anomalies and the diagnosis follow (:mod:`.diagnosis`); :mod:`.table` holds the answer.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+
+from actuopt.config import Config
+from actuopt.execution import Backend, LocalBackend, Task, TaskDone
+from actuopt.progress import SweepObserver
+from actuopt.result import JumpResult, design_key
+from actuopt.store import SweepStore
+from actuopt.sweep.block import solve_block
+from actuopt.sweep.diagnosis import (cross_design_flags, diagnose, refine_anomalies,
+                                     refinement_config)
+from actuopt.sweep.edges import stitch_blocks
+from actuopt.sweep.grid import BATCH_DESIGNS, batch_id, grid_batches, grid_values, parse_range
+from actuopt.sweep.table import SweepResult, results_table
+
+__all__ = ["BATCH_DESIGNS", "SweepResult", "parse_range", "refinement_config", "run_sweep"]
+
+
+def run_sweep(config: Config, hips, knees=None, *, workers: int | None = None,
+              backend: Backend | None = None, store: SweepStore | None = None,
+              timeout: float | None = None, observer: SweepObserver | None = None,
+              batch_designs: int = BATCH_DESIGNS) -> SweepResult:
+    """Solve every design of the grid ``hips`` x ``knees`` and return the checked table.
+
+    The hip rows are split into batches (:func:`grid_batches`) that ``backend`` runs
+    (default: ``workers`` local processes). With a ``store``, designs found there are
+    not solved again and each batch is stored as it completes. ``observer``
+    (:class:`actuopt.progress.SweepObserver`) hears of every design and batch.
+    """
+    started = time.perf_counter()
+    observer = observer or SweepObserver()
+    hips, knee_values = grid_values(config.leg.dof, hips, knees)
+    shape = (len(hips), len(knee_values))
+    blocks = grid_batches(*shape, batch_designs)
+    keys = {(i, j): design_key(hips[i], knee_values[j]) for i in range(shape[0])
+            for j in range(shape[1])}
+    stored = store.load(keys.values()) if store else {}
+    results = {index: stored[key] for index, key in keys.items() if key in stored}
+    todo = [rows for rows in blocks
+            if any((int(i), j) not in results for i in rows for j in range(shape[1]))]
+    backend = backend or LocalBackend(workers)
+    observer.started(total=len(keys), stored=len(results), batches=len(todo),
+                     failed=sum(not r.success for r in results.values()),
+                     backend=backend.description)
+    tasks = [Task(batch_id(rows), (config, hips[rows], knee_values, int(rows[0])))
+             for rows in todo]
+    rows_of = {task.id: rows for task, rows in zip(tasks, todo)}
+    finished_batches = backend.run(_solve_batch(timeout), tasks, on_design=observer.design,
+                                   on_retry=observer.retry)
+    for finished in finished_batches:
+        designs = _batch_designs(finished, rows_of[finished.task.id], hips, knee_values,
+                                 stored, keys)
+        # A design's own failure is a result and is stored; a batch lost with its worker
+        # (or failing as a whole) is not, so that a resumed sweep tries it again.
+        if store and finished.error is None:
+            store.add_batch(finished.task.id, finished.worker, designs.values())
+        results.update(designs)
+        observer.batch(finished.task.id, list(designs.values()), finished.worker,
+                       finished.error)
+
+    if len(blocks) > 1 and config.solver.continuation:
+        stitch_blocks(config, blocks, results, len(knee_values), timeout, backend, observer)
+    cross_design_flags(config, results)
+    refine_anomalies(config, results, timeout, backend, observer)
+    diagnose(config, results)
+
+    ordered = [results[index] for index in keys]
+    table = results_table(ordered)
+    elapsed = time.perf_counter() - started
+    observer.finished(table, elapsed)
+    return SweepResult(config, table, {keys[index]: results[index] for index in keys}, elapsed)
+
+
+def _solve_batch(timeout):
+    return functools.partial(solve_block, timeout=timeout)
+
+
+def _batch_designs(finished: TaskDone, rows, hips, knee_values, stored, keys) -> dict:
+    """``{grid index: JumpResult}`` of the new designs of a finished batch.
+
+    A failed task fails each of its designs with the task's reason. Designs already in
+    the store (batch edges move when a store is extended by another grid) are left out:
+    they keep their stored solution, so that this run and the store agree.
+    """
+    designs = {}
+    for i, row in enumerate(rows):
+        for j, knee in enumerate(knee_values):
+            index = (int(row), j)
+            if keys[index] in stored:
+                continue
+            if finished.error is not None:
+                designs[index] = JumpResult.failed(hips[row], knee, finished.error)
+            else:
+                designs[index] = finished.value[(i, j)]
+    return designs

@@ -1,0 +1,142 @@
+"""After the solves: refinement on a finer mesh, the cross-design ``no_jump`` flag, and
+the diagnosis of each design's artefacts and checked height.
+
+* ``local_optimum``: some start converged to a worse solution of the same discrete
+  problem than the one reported (its name is in ``trapped_starts``);
+* ``discretization``: the design's check error (``simulate.resimulate``) is above
+  ``solver.accuracy``: the continuous-time answer differs from the discrete one.
+
+``checked_height_m`` is the height that passed its check (on the design's mesh, or
+else on the finer one), if any.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+from actuopt.config import Config
+from actuopt.execution import Backend, Task
+from actuopt.guard import DesignTimeout, deadline, failure_reason
+from actuopt.problem import JumpProblem
+from actuopt.result import Artefact, Flag, JumpResult
+from actuopt.sweep.tasks import prebuild, report_lost, run_tasks
+
+# Refinements (a few cold solves on a finer mesh each) go to the workers this many a task.
+REFINE_DESIGNS = 2
+# Grid neighbours of a design (for no_jump).
+_AROUND = ((1, 0), (-1, 0), (0, 1), (0, -1))
+
+
+def refinement_config(config: Config) -> Config:
+    """The same continuous problem on a finer mesh.
+
+    Collocation: twice the intervals. Backward Euler (the paper's): Hermite-Simpson,
+    which is accurate at far fewer intervals.
+    """
+    task = config.task
+    if task.transcription == "backward_euler":
+        update = {"transcription": "hermite_simpson", "intervals": max(task.intervals // 2, 60)}
+    else:
+        update = {"intervals": 2 * task.intervals}
+    return config.model_copy(update={"task": task.model_copy(update=update)})
+
+
+def refined_here(config: Config, result: JumpResult) -> bool:
+    """Whether ``solver.refine`` re-solves this design as soon as its solution is final:
+    every solved design (``"all"``), or those failing their check (``"failed_checks"``).
+    ``no_jump`` anomalies wait for their neighbours (:func:`refine_anomalies`)."""
+    mode = config.solver.refine
+    return result.success and (mode == "all" or mode == "failed_checks"
+                               and not result.check.passed(config.solver.accuracy))
+
+
+def refine(config: Config, results: dict, keys, timeout=None, backend: Backend | None = None,
+           observer=None):
+    """Re-solve ``keys`` on the refined mesh; record the height and its check.
+
+    With a ``backend``, the designs are spread over its workers (a few per task).
+    A refinement that raises or runs past ``timeout`` seconds records no height; a task
+    lost as a whole is reported to ``observer``.
+    """
+    if not keys:
+        return
+    jobs = [(key, *results[key].ratios) for key in sorted(keys)]
+    size = REFINE_DESIGNS if backend is not None else len(jobs)
+    prebuild(backend, refinement_config(config))
+    tasks = [Task(f"refine {n}", (config, jobs[n:n + size], timeout))
+             for n in range(0, len(jobs), size)]
+    for done in run_tasks(backend, refine_task, tasks):
+        if done.value is None:  # the task was lost: these designs stay unrefined
+            if observer is not None:
+                report_lost(done, observer)
+            continue
+        for key, height, error, seconds in done.value:
+            diagnosis = results[key].diagnosis
+            diagnosis.refined = True
+            diagnosis.refined_height_m, diagnosis.refined_check_error = height, error
+            results[key].solve_time_s += seconds
+
+
+def refine_task(config, jobs, timeout=None, progress=None) -> list:
+    """``(design, refined height, its check error, solve seconds)`` each; NaN
+    height and error for a refinement that failed."""
+    problem = JumpProblem(refinement_config(config))
+    out = []
+    for key, hip, knee in jobs:
+        started = time.perf_counter()
+        try:
+            with deadline(timeout):
+                refined = problem.solve(hip, knee)
+        except (DesignTimeout, Exception) as exc:  # the coarse answer stands, unrefined
+            refined = JumpResult.failed(hip, knee, failure_reason(exc),
+                                        time.perf_counter() - started)
+        ok = refined.success
+        out.append((key, refined.height_m if ok else math.nan,
+                    refined.check.check_error if ok else math.nan, refined.solve_time_s))
+    return out
+
+
+def refine_anomalies(config: Config, results: dict, timeout=None, backend=None, observer=None):
+    """Re-solve the ``no_jump`` designs not refined yet (``solver.refine`` permitting)."""
+    if config.solver.refine in ("anomalies", "failed_checks"):
+        refine(config, results, [k for k, r in results.items()
+                                 if Flag.NO_JUMP in r.flags and not r.diagnosis.refined],
+               timeout, backend, observer)
+
+
+def cross_design_flags(config: Config, results: dict):
+    """``no_jump``: a design far below its best grid neighbour."""
+    ratio, min_drop = config.flags.no_jump_ratio, config.flags.no_jump_min_drop_m
+    for (i, j), result in results.items():
+        if not result.success:
+            continue
+        around = [results.get((i + di, j + dj)) for di, dj in _AROUND]
+        heights = [r.height_m for r in around if r is not None and r.success]
+        if heights and result.height_m < ratio * max(heights) \
+                and max(heights) - result.height_m > min_drop:
+            result.flags = result.flags | {Flag.NO_JUMP}
+
+
+def diagnose(config: Config, results: dict):
+    """Artefact kinds, trapped starts, and the height that passed its check."""
+    accuracy = config.solver.accuracy
+    for result in results.values():
+        diagnosis = result.diagnosis
+        diagnosis.trapped_starts = frozenset()
+        diagnosis.checked_height_m = math.nan
+        diagnosis.artefact = frozenset()
+        if not result.success:
+            continue
+        best = result.height_m
+        diagnosis.trapped_starts = frozenset(
+            o.start for o in result.outcomes
+            if o.usable and o.height < best * (1 - config.solver.disagreement))
+        kinds = {Artefact.LOCAL_OPTIMUM} if diagnosis.trapped_starts else set()
+        if result.check.passed(accuracy):
+            diagnosis.checked_height_m = best
+        else:
+            kinds.add(Artefact.DISCRETIZATION)
+            if diagnosis.refined_check_error <= accuracy:
+                diagnosis.checked_height_m = diagnosis.refined_height_m
+        diagnosis.artefact = frozenset(kinds)
