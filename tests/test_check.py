@@ -7,11 +7,10 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicHermiteSpline
 
-import actuopt
 from actuopt.config import load_config
 from actuopt.model import PARAMETERS
 from actuopt.simulate import resimulate
-from actuopt.solve import DesignSolver
+from actuopt.solve import DesignSolver, solve
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +94,7 @@ def test_an_open_loop_unstable_plan_passes_the_tracked_check():
     doubles about every 7 ms of the push), but the plan is consistent: held on it, the
     leg reaches the planned height with the feedback doing a tenth of a percent of
     the work."""
-    result = actuopt.solve(load_config("mini-cheetah-2dof"), 13.0, 1.0)
+    result = solve(load_config("mini-cheetah-2dof"), 13.0, 1.0)
     assert result.success
     assert not result.resim_error < 1.0  # open loop it diverges (inf) or lands far off
     assert result.tracked_error < 0.005
@@ -107,8 +106,8 @@ def test_a_plan_the_leg_cannot_follow_fails_both_checks():
     """Hip 5, knee 1 on 40 intervals (the preset has 60 for this reason): the mesh's plan
     is not a motion of the leg under its torques: held on it, the leg needs the feedback
     to do several percent of the work."""
-    result = actuopt.solve(load_config("mini-cheetah-2dof", overrides=["task.intervals=40"]),
-                           5.0, 1.0)
+    result = solve(load_config("mini-cheetah-2dof", overrides=["task.intervals=40"]),
+                   5.0, 1.0)
     assert result.success
     assert not result.resim_error < 1.0
     assert result.feedback_energy > 0.03

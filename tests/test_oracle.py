@@ -2,10 +2,9 @@
 
 import pytest
 
-import actuopt
 from actuopt.config import load_config
 from actuopt.simulate import bang_bang_jump
-from actuopt.solve import DesignSolver
+from actuopt.solve import DesignSolver, solve
 from actuopt.task import JumpTask
 
 CONFIG = load_config("mini-cheetah-1dof", overrides=["task.countermovement=false"])
@@ -43,5 +42,5 @@ def test_oracle_is_not_trivially_satisfied():
 
 
 def test_countermovement_jumps_higher():
-    free = actuopt.solve(load_config("mini-cheetah-1dof"), 10.0)
+    free = solve(load_config("mini-cheetah-1dof"), 10.0)
     assert free.height_m > 2 * bang_bang_jump(JumpTask(CONFIG), 10.0)["height"]

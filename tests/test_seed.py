@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-import actuopt
-from actuopt.solve import DesignSolver
+from actuopt.solve import DesignSolver, solve
 from actuopt.config import load_config
+from actuopt.sweep import parse_range, run_sweep
 
 
 @pytest.mark.parametrize("preset, overrides, ratios, height", [
@@ -15,7 +15,7 @@ from actuopt.config import load_config
     ("seed-2dof", [], (10.0, 10.0), 0.884),
 ])
 def test_seed_heights(preset, overrides, ratios, height):
-    result = actuopt.solve(load_config(preset, overrides=overrides), *ratios)
+    result = solve(load_config(preset, overrides=overrides), *ratios)
     assert result.success
     assert result.height_m == pytest.approx(height, rel=0.01)
     # Every start of the paper's own problem agrees here: no local optimum.
@@ -32,7 +32,7 @@ def test_seed_heights(preset, overrides, ratios, height):
     (["leg.body_mass=1.315"], 12.5, 0.511),
 ])
 def test_seed_1dof_sweep_peak(overrides, best_ratio, height):
-    table = actuopt.sweep(load_config("seed-1dof", overrides=overrides), "1:40:0.5")
+    table = run_sweep(load_config("seed-1dof", overrides=overrides), parse_range("1:40:0.5")).table
     # With the payload the leg cannot even hold itself up below g = 2.5: holding the
     # start pose takes about 1.46 kg * 9.81 * 2*0.209*cos(10 deg) = 5.9 N*m > 2.75*g.
     # Those solves must be reported as failures, and nothing else may fail.
@@ -54,7 +54,7 @@ def test_seed_1dof_drop_is_a_local_optimum_then_the_discretization():
     (Hermite-Simpson, checked by re-simulation) falls smoothly through these ratios.
     """
     seed = load_config("seed-1dof")
-    heights = actuopt.sweep(seed, "30.5:32:0.5").set_index("hip_ratio")["height_m"]
+    heights = run_sweep(seed, parse_range("30.5:32:0.5")).table.set_index("hip_ratio")["height_m"]
     assert heights[31.5] > 0.85 * heights[31.0]
     solver = DesignSolver(seed)
     p = solver.task.parameters(31.5)
@@ -63,7 +63,7 @@ def test_seed_1dof_drop_is_a_local_optimum_then_the_discretization():
     assert solver.task.height(zero.states[:, -1], p) < 0.6 * heights[31.0]
     accurate = load_config("seed-1dof", overrides=[
         'task.transcription="hermite_simpson"', "task.intervals=100"])
-    fine = actuopt.sweep(accurate, "30.5:32:0.5").set_index("hip_ratio")
+    fine = run_sweep(accurate, parse_range("30.5:32:0.5")).table.set_index("hip_ratio")
     assert (fine["resim_error"] < 0.01).all()
     smooth = fine["height_m"]
     assert smooth[32.0] > 0.85 * smooth[31.5]
@@ -72,7 +72,7 @@ def test_seed_1dof_drop_is_a_local_optimum_then_the_discretization():
 
 @pytest.mark.slow
 def test_seed_2dof_fine_grid_best_is_9_5():
-    table = actuopt.sweep(load_config("seed-2dof"), "7:15:0.5", "7:15:0.5")
+    table = run_sweep(load_config("seed-2dof"), parse_range("7:15:0.5"), parse_range("7:15:0.5")).table
     assert table["success"].all()
     best = table.loc[table["height_m"].idxmax()]
     assert (best["hip_ratio"], best["knee_ratio"]) == (9.5, 9.5)

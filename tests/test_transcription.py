@@ -2,8 +2,8 @@
 
 import pytest
 
-import actuopt
 from actuopt.config import load_config
+from actuopt.solve import solve
 from actuopt.simulate import bang_bang_jump
 from actuopt.task import JumpTask
 
@@ -18,7 +18,7 @@ BASE = ["task.countermovement=false"]
 def test_transcriptions_agree_with_the_oracle(method, intervals, tolerance):
     config = load_config("mini-cheetah-1dof", overrides=BASE + [
         f'task.transcription="{method}"', f"task.intervals={intervals}"])
-    result = actuopt.solve(config, 12.0)
+    result = solve(config, 12.0)
     oracle = bang_bang_jump(JumpTask(config), 12.0)
     assert result.success
     assert result.height_m == pytest.approx(oracle["height"], rel=tolerance)
@@ -27,7 +27,7 @@ def test_transcriptions_agree_with_the_oracle(method, intervals, tolerance):
 
 def test_failure_is_reported_as_failure():
     config = load_config("mini-cheetah-1dof", overrides=["solver.max_iter=2"])
-    result = actuopt.solve(config, 10.0)
+    result = solve(config, 10.0)
     assert not result.success
     assert result.status.startswith("failed")
     assert result.height_m != result.height_m  # NaN, never a height
@@ -36,7 +36,7 @@ def test_failure_is_reported_as_failure():
 
 def test_result_is_an_optimize_result_with_samples():
     from scipy.optimize import OptimizeResult
-    result = actuopt.solve(load_config("mini-cheetah-1dof"), 10.0)
+    result = solve(load_config("mini-cheetah-1dof"), 10.0)
     assert isinstance(result, OptimizeResult)
     mid = result.t[-1] / 2
     assert result.sample("angles", [mid]).shape == (1, 1)
@@ -72,8 +72,8 @@ def test_torque_smoothing_makes_the_folded_crouch_checkable():
     mesh = "task.intervals=40"  # the mesh of the measurement (README)
     plain = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=0"])
     smooth = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=1e-5"])
-    chattering = actuopt.solve(plain, 9.0, 4.5)
-    smoothed = actuopt.solve(smooth, 9.0, 4.5)
+    chattering = solve(plain, 9.0, 4.5)
+    smoothed = solve(smooth, 9.0, 4.5)
     assert chattering.resim_error > 0.1
     assert smoothed.resim_error < 0.01
     assert smoothed.height_m == pytest.approx(chattering.height_m, rel=0.01)
@@ -82,8 +82,8 @@ def test_torque_smoothing_makes_the_folded_crouch_checkable():
 
 def test_hip_clearance_keeps_the_body_off_the_ground():
     overrides = ["task.intervals=20", 'solver.starts=["countermovement"]']
-    free = actuopt.solve(load_config("mini-cheetah-2dof", overrides=overrides), 6.0, 6.0)
-    kept = actuopt.solve(load_config("mini-cheetah-2dof", overrides=overrides + [
+    free = solve(load_config("mini-cheetah-2dof", overrides=overrides), 6.0, 6.0)
+    kept = solve(load_config("mini-cheetah-2dof", overrides=overrides + [
         "leg.hip_clearance=0.15"]), 6.0, 6.0)
     assert free.success and kept.success
     assert free.hip_height.min() < 0.14  # the unconstrained crouch goes lower
