@@ -1,24 +1,38 @@
-"""actuopt: choose the actuation of legged robots by trajectory optimization."""
+"""actuopt: choose the actuation of legged robots by trajectory optimization.
 
-__version__ = "0.1.0"
+The public names are imported on first use (PEP 562), so that ``import actuopt`` and
+the command line's quick commands do not load CasADi, NumPy and the rest.
+"""
 
-from actuopt.config import Config, load_config, preset_names  # noqa: E402
-from actuopt.errors import ActuoptError, ConfigError  # noqa: E402
-from actuopt.solve import JumpResult, solve  # noqa: E402
-from actuopt.sweep import SweepResult, parse_range, run_sweep  # noqa: E402
+from __future__ import annotations
+
+import importlib
+
+from actuopt.version import __version__
+
+# Public name -> the module that defines it.
+_LAZY = {
+    "Config": "actuopt.config",
+    "load_config": "actuopt.config",
+    "preset_names": "actuopt.config",
+    "ActuoptError": "actuopt.errors",
+    "ConfigError": "actuopt.errors",
+    "JumpResult": "actuopt.solve",
+    "solve": "actuopt.solve",
+    "SweepResult": "actuopt.sweep",
+    "parse_range": "actuopt.sweep",
+    "run_sweep": "actuopt.sweep",
+}
 
 
-def sweep(config: Config, hip, knee=None, progress=None):
-    """Sweep gear ratios; ``hip``/``knee`` are arrays or ``"START:STOP:STEP"`` strings.
-
-    Returns a pandas DataFrame with the columns of ``results.csv``; use
-    :func:`run_sweep` to keep every design's full solution as well.
-    """
-    hips = parse_range(hip, "hip range") if isinstance(hip, str) else hip
-    knees = parse_range(knee, "knee range") if isinstance(knee, str) else knee
-    return run_sweep(config, hips, knees, progress).table
+def __getattr__(name: str):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'actuopt' has no attribute {name!r}")
+    return getattr(importlib.import_module(_LAZY[name]), name)
 
 
-__all__ = ["ActuoptError", "Config", "ConfigError", "JumpResult", "SweepResult",
-           "__version__", "load_config", "parse_range", "preset_names", "run_sweep",
-           "solve", "sweep"]
+def __dir__():
+    return sorted({*globals(), *_LAZY})
+
+
+__all__ = ["__version__", *sorted(_LAZY)]

@@ -7,3 +7,9 @@ class ActuoptError(Exception):
 
 class ConfigError(ActuoptError, ValueError):
     """An invalid configuration, preset, key or value."""
+
+
+def one_line(exc: BaseException) -> str:
+    """An exception as one short line: its type and the first line of its message."""
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0][:200]}" if text else type(exc).__name__
