@@ -14,14 +14,8 @@ from matplotlib import animation  # noqa: E402
 from actuopt.config import Config  # noqa: E402
 from actuopt.model import GRAVITY, PARAMETERS  # noqa: E402
 from actuopt.motor import envelope_polygon  # noqa: E402
+from actuopt.style import BOX_SHADE, JOINT_COLOURS, JOINT_MAPS, LINE_SHADE, UNATTAINABLE  # noqa: E402
 from actuopt.task import JumpTask  # noqa: E402
-
-# One look for every figure (and the HTML report): hip and knee colours, envelope shading.
-JOINT_COLOURS = {"hip": "#c2185b", "knee": "#1f77b4"}
-JOINT_MAPS = {"hip": "spring", "knee": "winter"}
-BOX_SHADE = "#f3e3c3"  # the box: torque and speed limits
-LINE_SHADE = "#e9c98f"  # inside the voltage band as well: attainable
-UNATTAINABLE = "#cfe0f3"
 
 
 def _joint_names(dof):

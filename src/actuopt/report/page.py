@@ -12,22 +12,14 @@ from importlib import resources
 import numpy as np
 
 from actuopt.report.series import DesignSeries
+from actuopt.style import BOX_SHADE, JOINT_COLOURS, JOINT_TIME_SCALES, LINE_SHADE, UNATTAINABLE
 
 _MARKERS = re.compile(r"/\*@(TITLE|STYLE|PLOTLY|DATA|SCRIPT)@\*/")
 
 
 def page_style() -> dict:
     """The colours of the PNG figures, so that the report and the papers look alike."""
-    import matplotlib
-
-    from actuopt.plots import BOX_SHADE, JOINT_COLOURS, JOINT_MAPS, LINE_SHADE, UNATTAINABLE
-
-    def colour_scale(name, stops=6):
-        cmap = matplotlib.colormaps[name]
-        return [[k / (stops - 1), matplotlib.colors.to_hex(cmap(k / (stops - 1)))]
-                for k in range(stops)]
-
-    return {"joints": JOINT_COLOURS, "time_scales": {j: colour_scale(m) for j, m in JOINT_MAPS.items()},
+    return {"joints": JOINT_COLOURS, "time_scales": JOINT_TIME_SCALES,
             "box": BOX_SHADE, "line": LINE_SHADE, "unattainable": UNATTAINABLE}
 
 
