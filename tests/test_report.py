@@ -13,10 +13,12 @@ import pandas as pd
 import pytest
 
 from actuopt.config import load_config
+from actuopt.errors import ActuoptError
 from actuopt.report import write_report
 from actuopt.report.content import answer_sentences, copper_loss, read_sweep_folder
 from actuopt.report.series import SAMPLES, DesignSeries, quantize, read_series, write_series
-from actuopt.report.study import comparison_sentences, study_page_data
+from actuopt.report.study import (RUN_MANIFEST, comparison_sentences, read_run_comparisons,
+                                  study_page_data, write_run_manifest)
 from actuopt.study import write_sweep
 from actuopt.sweep import run_sweep
 
@@ -95,6 +97,20 @@ def test_copper_loss_from_electrical_data_or_from_the_line():
     assert line_only["estimate"] and "estimate" in line_only["how"]
 
 
+
+def test_page_time_scales_are_the_figures_colormaps():
+    """The report's colour scales are written out (no matplotlib in the report); they
+    must stay the colormaps of the PNG figures."""
+    import matplotlib
+
+    from actuopt.style import JOINT_MAPS, JOINT_TIME_SCALES
+
+    for joint, name in JOINT_MAPS.items():
+        cmap = matplotlib.colormaps[name]
+        assert JOINT_TIME_SCALES[joint] == [[x, matplotlib.colors.to_hex(cmap(x))]
+                                            for x, _ in JOINT_TIME_SCALES[joint]]
+        assert [x for x, _ in JOINT_TIME_SCALES[joint]] == [k / 5 for k in range(6)]
+
 def _synthetic_grid(folder: Path, template: Path, side: int = 100):
     """A side x side sweep folder built from one real design, without solving it."""
     real = read_sweep_folder(template)
@@ -163,6 +179,7 @@ def run_folder(sweep_1d, tmp_path_factory):
     summary["config"]["leg"]["convention"] = "physical"  # ranked by its checked heights
     (physical / "summary.json").write_text(json.dumps(summary))
     (folder / "summary.txt").write_text("actuopt default study\n")
+    write_run_manifest(folder, [("seed-1dof", "mini-cheetah-1dof")])
     return folder
 
 
@@ -186,6 +203,20 @@ def test_report_command_on_a_run_folder_writes_every_page(run_folder):
     assert proc.stdout.strip() == f"wrote {run_folder / 'report.html'}"
     for page in ("report.html", "seed-1dof/report.html", "mini-cheetah-1dof/report.html"):
         assert (run_folder / page).stat().st_size > 1_000_000
+    data = json.loads(re.search(r'id="report-data">(.*?)</script>',
+                                (run_folder / "report.html").read_text(), re.S).group(1))
+    assert [(c["seed"], c["physical"]) for c in data["comparisons"]] == [
+        ("seed-1dof", "mini-cheetah-1dof")]  # the pair of its run.json
+
+
+def test_run_manifest_names_the_comparisons_and_may_be_missing(run_folder, tmp_path):
+    assert json.loads((run_folder / RUN_MANIFEST).read_text()) == {
+        "comparisons": [["seed-1dof", "mini-cheetah-1dof"]]}
+    assert read_run_comparisons(run_folder) == [("seed-1dof", "mini-cheetah-1dof")]
+    assert read_run_comparisons(tmp_path) == []  # no run.json: no comparison section
+    (tmp_path / RUN_MANIFEST).write_text('{"comparisons": [["seed-1dof"]]}')
+    with pytest.raises(ActuoptError, match="not a run manifest"):
+        read_run_comparisons(tmp_path)
 
 
 # ------------------------------------------------------------------ in a browser

@@ -3,7 +3,8 @@
 A sweep folder (``results.csv``, ``summary.json``, ``series.npz``) gets a page with the
 answer, the height curve or map, and the details of any design clicked. A folder of
 ``actuopt run`` (one sweep folder per study) gets a page setting the seed formulation
-against the physical one, and each study its own page.
+against the physical one (the pairs named in its ``run.json``), and each study its own
+page.
 """
 
 from __future__ import annotations
@@ -28,11 +29,14 @@ def write_sweep_report(folder: Path) -> Path:
 
 
 def write_study_report(folder: Path, comparisons=None, with_studies=True) -> Path:
-    """The run folder's page (and, ``with_studies``, each study's own page first)."""
-    from actuopt.report.study import study_folders, study_page_data
+    """The run folder's page (and, ``with_studies``, each study's own page first).
+
+    ``comparisons`` (pairs of study names) default to those of ``FOLDER/run.json``.
+    """
+    from actuopt.report.study import read_run_comparisons, study_folders, study_page_data
 
     if comparisons is None:
-        from actuopt.study import COMPARISONS as comparisons
+        comparisons = read_run_comparisons(folder)
     if with_studies:
         for name in study_folders(folder):
             write_sweep_report(Path(folder) / name)

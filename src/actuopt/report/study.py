@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import json
+import os
 from pathlib import Path
 
+from actuopt.errors import ActuoptError
 from actuopt.report.content import (
     NEAR_BEST,
     SweepFolder,
@@ -13,6 +16,41 @@ from actuopt.report.content import (
     read_sweep_folder,
     ridge,
 )
+
+# A run folder's own record: which of its studies its page sets side by side. The run
+# writes it, so that the report needs nothing from the code that ran the studies.
+RUN_MANIFEST = "run.json"
+
+
+def write_run_manifest(folder: Path, comparisons) -> Path:
+    """Write ``FOLDER/run.json``: ``comparisons``, pairs (seed study, study compared with it).
+
+    The whole file is replaced at once: a crash leaves the old one (or none).
+    """
+    path = Path(folder) / RUN_MANIFEST
+    record = {"comparisons": [[str(seed), str(other)] for seed, other in comparisons]}
+    scratch = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        scratch.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        os.replace(scratch, path)
+    finally:
+        scratch.unlink(missing_ok=True)
+    return path
+
+
+def read_run_comparisons(folder: Path) -> list[tuple[str, str]]:
+    """The pairs of ``FOLDER/run.json``; none for a run folder without that file."""
+    path = Path(folder) / RUN_MANIFEST
+    if not path.is_file():
+        return []
+    try:
+        pairs = json.loads(path.read_text(encoding="utf-8"))["comparisons"]
+        if not all(isinstance(p, list) and len(p) == 2 and all(isinstance(n, str) for n in p)
+                   for p in pairs):
+            raise ValueError("each comparison must be two study names")
+    except (ValueError, KeyError, TypeError) as exc:
+        raise ActuoptError(f"{path}: not a run manifest ({exc})") from None
+    return [(seed, other) for seed, other in pairs]
 
 
 def study_folders(folder: Path) -> dict[str, SweepFolder]:
