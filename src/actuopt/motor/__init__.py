@@ -1,4 +1,9 @@
-"""Motor envelopes: box, limit line, voltage band; catalog and fitting."""
+"""Motor envelopes: box, limit line, voltage band; catalog and fitting.
+
+The fitting (NumPy, SciPy) is imported on first use of its names (PEP 562).
+"""
+
+from __future__ import annotations
 
 from actuopt.motor.envelope import (
     ENVELOPES,
@@ -10,7 +15,21 @@ from actuopt.motor.envelope import (
     max_torque_at_speed,
     motor_from_catalog,
 )
-from actuopt.motor.fit import fit_envelope, plot_fit, read_curve
+
+_FIT_NAMES = ("fit_envelope", "plot_fit", "read_curve")
+
+
+def __getattr__(name: str):
+    if name not in _FIT_NAMES:
+        raise AttributeError(f"module 'actuopt.motor' has no attribute {name!r}")
+    from actuopt.motor import fit
+
+    return getattr(fit, name)
+
+
+def __dir__():
+    return sorted({*globals(), *_FIT_NAMES})
+
 
 __all__ = ["ENVELOPES", "LINE_SIDES", "Motor", "catalog", "envelope_polygon",
            "envelope_slack", "fit_envelope", "max_torque_at_speed", "motor_from_catalog",

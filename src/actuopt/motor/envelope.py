@@ -13,7 +13,8 @@ import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 
-import numpy as np
+# NumPy is imported inside the two functions that make arrays: the configuration (and
+# so ``actuopt presets``) needs this module's Motor and catalog, not NumPy.
 
 ENVELOPES = ("box", "line")
 LINE_SIDES = ("both", "upper", "lower")
@@ -124,6 +125,8 @@ def envelope_slack(torque, speed, gear, saturation_torque, free_speed, line_inte
 
 def max_torque_at_speed(speed, gear, motor: Motor, envelope="line"):
     """Largest positive joint torque the envelope allows at joint speed ``speed``."""
+    import numpy as np
+
     side = motor.joint_side(gear)
     top = np.full_like(np.asarray(speed, dtype=float), side["max_torque"])
     if envelope == "line":
@@ -133,6 +136,8 @@ def max_torque_at_speed(speed, gear, motor: Motor, envelope="line"):
 
 def envelope_polygon(gear, motor: Motor, envelope="line", sides="both", n=200):
     """Vertices (speed, torque) of the feasible joint-side region, for shading in plots."""
+    import numpy as np
+
     side = motor.joint_side(gear)
     w = np.linspace(-side["max_speed"], side["max_speed"], n)
     upper = np.full_like(w, side["max_torque"])
