@@ -1,26 +1,39 @@
 """actuopt: choose the actuation of legged robots by trajectory optimization.
 
-The public names load lazily, so that ``actuopt --help`` does not import CasADi.
+The public names are imported on first use (PEP 562), so that ``import actuopt`` and
+the command line's quick commands do not load CasADi, NumPy and the rest.
 """
+
+from __future__ import annotations
+
+import importlib
 
 from actuopt.version import __version__
 
-_PUBLIC = {
-    "ActuoptError": "actuopt.errors", "ConfigError": "actuopt.errors",
-    "Config": "actuopt.config", "load_config": "actuopt.config",
+# Public name -> the module that defines it.
+_LAZY = {
+    "Config": "actuopt.config",
+    "load_config": "actuopt.config",
     "preset_names": "actuopt.config",
-    "JumpProblem": "actuopt.problem", "solve": "actuopt.problem",
+    "ActuoptError": "actuopt.errors",
+    "ConfigError": "actuopt.errors",
+    "JumpProblem": "actuopt.problem",
+    "solve": "actuopt.problem",
     "JumpResult": "actuopt.result",
-    "SweepResult": "actuopt.sweep", "parse_range": "actuopt.sweep", "run_sweep": "actuopt.sweep",
+    "SweepResult": "actuopt.sweep",
+    "parse_range": "actuopt.sweep",
+    "run_sweep": "actuopt.sweep",
 }
 
 
-def __getattr__(name):
-    if name in _PUBLIC:
-        import importlib
-
-        return getattr(importlib.import_module(_PUBLIC[name]), name)
-    raise AttributeError(f"module 'actuopt' has no attribute {name!r}")
+def __getattr__(name: str):
+    if name not in _LAZY:
+        raise AttributeError(f"module 'actuopt' has no attribute {name!r}")
+    return getattr(importlib.import_module(_LAZY[name]), name)
 
 
-__all__ = sorted(_PUBLIC) + ["__version__"]
+def __dir__():
+    return sorted({*globals(), *_LAZY})
+
+
+__all__ = ["__version__", *sorted(_LAZY)]

@@ -1,3 +1,3 @@
-"""The package version (its own module, so that anything may import it cheaply)."""
+"""The package's version, in a module of its own so that reading it imports nothing else."""
 
 __version__ = "0.1.0"
