@@ -157,7 +157,9 @@ def run_default_study(out: Path, figures=True, studies=STUDIES, *,
     with atomic_file(out / "summary.txt") as scratch:
         scratch.write_text("\n".join(lines) + "\n")
     from actuopt.report import write_study_report
-    write_study_report(out, COMPARISONS, with_studies=False)
+    from actuopt.report.study import write_run_manifest
+    write_run_manifest(out, COMPARISONS)
+    write_study_report(out, with_studies=False)
     return "\n".join(lines)
 
 
