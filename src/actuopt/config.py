@@ -32,13 +32,26 @@ class _Section(BaseModel):
 
 
 class MotorConfig(_Section):
-    catalog: str | None = None
-    saturation_torque: Positive | None = None
-    free_speed: Positive | None = None
-    line_intercept: Positive | None = None
-    line_slope: Annotated[float, Field(lt=0)] | None = None
-    rotor_inertia: NonNegative | None = None
-    envelope: Literal["box", "line"] = "line"
+    """The motor of every joint, on the motor side of the gear."""
+
+    catalog: str | None = Field(None, description=(
+        "Motor catalog entry (`u8-paper`, `mini-cheetah-electrical`; "
+        "`src/actuopt/motor/catalog.toml`); the keys below override it. Without an entry, "
+        "give `saturation_torque`, `free_speed`, `line_intercept` and `rotor_inertia`."))
+    saturation_torque: Positive | None = Field(None, description=(
+        "`Ts`, the saturation torque, motor side [N·m]; the joint sees `g·Ts`."))
+    free_speed: Positive | None = Field(None, description=(
+        "`S`, the free speed, motor side [rad/s]; the joint sees `S/g`."))
+    line_intercept: Positive | None = Field(None, description=(
+        "`b`, the torque intercept of the limit line `tau <= b + m·w`, motor side [N·m]."))
+    line_slope: Annotated[float, Field(lt=0)] | None = Field(None, description=(
+        "`m` < 0, the slope of the limit line [N·m·s/rad]; unset: the line through "
+        "`(free_speed, 0)`."))
+    rotor_inertia: NonNegative | None = Field(None, description=(
+        "`Jr`, the rotor's inertia about its spin axis [kg·m²], reflected through the gear."))
+    envelope: Literal["box", "line"] = Field("line", description=(
+        "`\"box\"`: saturation torque and free speed only (paper Fig. 5); `\"line\"`: "
+        "also the voltage band of the limit line (Fig. 6)."))
 
     @model_validator(mode="after")
     def _complete(self):
@@ -69,23 +82,33 @@ class MotorConfig(_Section):
 
 
 class LegConfig(_Section):
-    dof: Literal[1, 2]
-    convention: Literal["physical", "seed"] = "physical"
-    thigh_length: Positive
-    shank_length: Positive
-    thigh_mass: NonNegative
-    thigh_com: NonNegative
-    thigh_inertia: NonNegative
-    shank_mass: NonNegative
-    shank_com: NonNegative
-    shank_inertia: NonNegative
-    body_mass: Positive
-    initial_thigh_angle_deg: float
-    initial_shank_angle_deg: float | None = None
-    thigh_angle_limits_deg: tuple[float, float] = (0.0, 90.0)
-    shank_angle_limits_deg: tuple[float, float] = (90.0, 270.0)
-    # Lowest hip height [m]: how far the body reaches below the hip axis (0: a point body).
-    hip_clearance: NonNegative = 0.0
+    """The planar leg whose hip rides a vertical rail; angles from the horizontal."""
+
+    dof: Literal[1, 2] = Field(description=(
+        "1: one motor, the shank at `180° − thigh`; 2: hip and knee motors."))
+    convention: Literal["physical", "seed"] = Field("physical", description=(
+        "`\"physical\"`: joint torques, rotor energy `0.5·Jr·(g·w)²`; `\"seed\"`: the "
+        "formulation of the paper's code, quirks included (`docs/model.md`)."))
+    thigh_length: Positive = Field(description="Hip to knee [m]; 1DoF: equal to `shank_length`.")
+    shank_length: Positive = Field(description="Knee to foot [m].")
+    thigh_mass: NonNegative = Field(description="Thigh mass [kg].")
+    thigh_com: NonNegative = Field(description="Thigh centre of mass, distance from the hip [m].")
+    thigh_inertia: NonNegative = Field(description="Thigh inertia about its centre of mass [kg·m²].")
+    shank_mass: NonNegative = Field(description="Shank mass [kg].")
+    shank_com: NonNegative = Field(description="Shank centre of mass, distance from the knee [m].")
+    shank_inertia: NonNegative = Field(description="Shank inertia about its centre of mass [kg·m²].")
+    body_mass: Positive = Field(description="Body mass, carried at the hip [kg].")
+    initial_thigh_angle_deg: float = Field(description=(
+        "Start pose: thigh angle from the horizontal [deg], within `thigh_angle_limits_deg`."))
+    initial_shank_angle_deg: float | None = Field(None, description=(
+        "Start pose: shank angle from the horizontal [deg]; required for 2DoF."))
+    thigh_angle_limits_deg: tuple[float, float] = Field((0.0, 90.0), description=(
+        "`[min, max]` thigh angle from the horizontal [deg]."))
+    shank_angle_limits_deg: tuple[float, float] = Field((90.0, 270.0), description=(
+        "`[min, max]` shank angle from the horizontal [deg]."))
+    hip_clearance: NonNegative = Field(0.0, description=(
+        "Lowest hip height [m]: how far the body reaches below the hip axis "
+        "(0: a point body)."))
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -121,24 +144,38 @@ class LegConfig(_Section):
 
 
 class TaskConfig(_Section):
-    countermovement: bool = True
-    stance_time: Literal["free"] | Positive = "free"
-    max_stance_time: Positive = 1.25
-    min_stance_time: Positive = 0.02
-    transcription: Literal["hermite_simpson", "trapezoidal", "backward_euler"] = "hermite_simpson"
-    intervals: Annotated[int, Field(ge=2, le=5000)] = 40
-    # Ratio of the first to the last interval length. The push ends at takeoff, the
-    # last node, where the dynamics are fastest; 1 is a uniform mesh (the paper's).
-    mesh_grading: Annotated[float, Field(ge=1, le=100)] = 1.0
-    objective: Literal["foot_clearance", "com_apex"] = "foot_clearance"
-    # Price on stance time (metres of height per second of stance; free stance only).
-    # Without it the leg may idle before it pushes at no loss of height, and the mesh
-    # offers spurious optima that stretch the stance to move the push onto the finest
-    # intervals. At an interior optimum the price costs height only to second order.
-    time_penalty: NonNegative = 0.05
-    # Price on the integral of the squared torque rate (m*s; torques relative to their
-    # saturation torque). 0 is the plain problem.
-    torque_smoothing: NonNegative = 0.0
+    """The jump as an optimal control problem and its transcription."""
+
+    countermovement: bool = Field(True, description=(
+        "`false` keeps the hip at or above its start height (no crouch)."))
+    stance_time: Literal["free"] | Positive = Field("free", description=(
+        "`\"free\"` (optimized between `min_stance_time` and `max_stance_time`) or a "
+        "fixed stance time [s]."))
+    max_stance_time: Positive = Field(1.25, description=(
+        "Longest free stance [s]; a fixed `stance_time` may not exceed it."))
+    min_stance_time: Positive = Field(0.02, description=(
+        "Shortest free stance [s]; below `max_stance_time`."))
+    transcription: Literal["hermite_simpson", "trapezoidal", "backward_euler"] = Field(
+        "hermite_simpson", description=(
+            "`\"hermite_simpson\"` (separated form), `\"trapezoidal\"` or "
+            "`\"backward_euler\"` (exactly as the paper's code steps it)."))
+    intervals: Annotated[int, Field(ge=2, le=5000)] = Field(40, description=(
+        "Number of mesh intervals over the stance."))
+    mesh_grading: Annotated[float, Field(ge=1, le=100)] = Field(1.0, description=(
+        "Ratio of the first to the last interval length. The push ends at takeoff, the "
+        "last node, where the dynamics are fastest; 1 is a uniform mesh (the paper's)."))
+    objective: Literal["foot_clearance", "com_apex"] = Field("foot_clearance", description=(
+        "`\"foot_clearance\"`: foot clearance at the apex with the leg held in its "
+        "takeoff pose, `vz²/(2g)`; `\"com_apex\"`: the apex of the centre of mass, "
+        "`z_com + vz²/(2g)`, as the paper maximizes."))
+    time_penalty: NonNegative = Field(0.05, description=(
+        "Price on stance time [m of height per s of stance, m/s]; free stance only. "
+        "Without it the leg may idle before it pushes at no loss of height, and the mesh "
+        "offers spurious optima that stretch the stance to move the push onto the finest "
+        "intervals. At an interior optimum the price costs height only to second order."))
+    torque_smoothing: NonNegative = Field(0.0, description=(
+        "Price on the integral of the squared torque rate, torques relative to their "
+        "saturation torque `g·Ts` [m·s]; 0 is the plain problem."))
 
     @model_validator(mode="after")
     def _times(self):
@@ -151,40 +188,55 @@ class TaskConfig(_Section):
 
 
 class SolverConfig(_Section):
-    starts: tuple[Literal["extension", "countermovement", "zero"], ...] = (
-        "extension", "countermovement")
-    continuation: bool = True
-    max_iter: Annotated[int, Field(ge=1)] = 3000
-    tol: Positive = 1e-8
-    # Relative spread of start heights flagged `multimodal` (and, with the lattice, where
-    # cold starts spread to the neighbours).
-    disagreement: Positive = 0.01
-    accuracy: Positive = 0.01  # check error (simulate.py) above which a design is a discretization artefact
-    # Bandwidth [rad/s] of the feedback that holds the tracked re-simulation on the plan
-    # (simulate.py). It must outrun the crouch's open-loop instability: a deviation
-    # doubles in about 7 ms at the physical leg's weak-knee designs, a growth rate of
-    # 100/s, and a critically damped loop at that bandwidth would only just hold it.
-    tracking_bandwidth: Positive = 300.0
-    # Which designs are re-solved on a finer mesh (an accurate transcription for backward
-    # Euler): those failing the re-simulation check, only no_jump anomalies, all, none.
-    refine: Literal["failed_checks", "anomalies", "all", "none"] = "failed_checks"
-    # "chains": every start is solved cold at the first design of each grid row and then
-    # continued warm along the row (chains reaching the same solution are merged);
-    # "every_design": every start is solved cold at every design (slow; the core's way);
-    # "lattice": every start is solved cold at every lattice_stride-th design along both
-    # grid axes, next to a design whose starts disagree by more than `disagreement`, and
-    # wherever continuation has nothing to start from or fails; the designs in between
-    # by continuation from their neighbours only.
-    multistart: Literal["chains", "every_design", "lattice"] = "chains"
-    lattice_stride: Annotated[int, Field(ge=2)] = 2
-    # Warm starts (continuation) reuse the neighbour's multipliers and begin with a small
-    # barrier parameter; a failed warm start is retried cold.
-    warm_start: bool = True
-    # Ipopt's initial barrier parameter in a warm start. Small is fast where the optimum
-    # moves little between neighbours (the seed: 10 iterations at 1e-5, 33 at 1e-2, the
-    # same optima); a multimodal problem needs a larger one not to be held in a poor
-    # basin near the neighbour's active set (see the mini-cheetah-2dof preset).
-    warm_start_barrier: Annotated[float, Field(gt=0, le=1)] = 1e-5
+    """Starts, continuation, Ipopt, the re-simulation check and refinement."""
+
+    starts: tuple[Literal["extension", "countermovement", "zero"], ...] = Field(
+        ("extension", "countermovement"), description=(
+            "Initial guesses: `\"extension\"` (hold, then extend straight), "
+            "`\"countermovement\"` (crouch, then extend), `\"zero\"` (the paper code's "
+            "all-zero guess)."))
+    continuation: bool = Field(True, description=(
+        "Also warm-start each design from its best solved neighbours, forward then "
+        "backward over the grid."))
+    max_iter: Annotated[int, Field(ge=1)] = Field(3000, description="Ipopt's iteration limit.")
+    tol: Positive = Field(1e-8, description="Ipopt's convergence tolerance.")
+    disagreement: Positive = Field(0.01, description=(
+        "Relative spread of the starts' heights flagged `multimodal` (and, with the "
+        "lattice, where cold starts spread to the neighbours)."))
+    accuracy: Positive = Field(0.01, description=(
+        "Bound on `check_error` (relative), above which a design fails its check (a "
+        "discretization artefact)."))
+    tracking_bandwidth: Positive = Field(300.0, description=(
+        "Bandwidth of the feedback that holds the tracked re-simulation on the plan "
+        "[rad/s]. It must outrun the crouch's open-loop instability: a deviation doubles "
+        "in about 7 ms at the physical leg's weak-knee designs, a growth rate of 100/s, "
+        "and a critically damped loop at that bandwidth would only just hold it."))
+    refine: Literal["failed_checks", "anomalies", "all", "none"] = Field(
+        "failed_checks", description=(
+            "Which designs are re-solved on a finer mesh (twice the intervals; "
+            "Hermite–Simpson for backward Euler): `\"failed_checks\"` (those failing "
+            "the check, and `no_jump` anomalies), `\"anomalies\"` (`no_jump` only), "
+            "`\"all\"`, `\"none\"`."))
+    multistart: Literal["chains", "every_design", "lattice"] = Field("chains", description=(
+        "`\"chains\"`: every start is solved cold at the first design of each grid row "
+        "and then continued warm along the row (chains reaching the same solution are "
+        "merged); `\"every_design\"`: every start is solved cold at every design; "
+        "`\"lattice\"`: every start is solved cold at every `lattice_stride`-th design "
+        "along both grid axes, next to a design whose starts disagree by more than "
+        "`disagreement`, and wherever continuation has nothing to start from or fails; "
+        "the designs in between by continuation from their neighbours only."))
+    lattice_stride: Annotated[int, Field(ge=2)] = Field(2, description=(
+        "Spacing of the lattice's cold starts, in grid steps (`multistart = "
+        "\"lattice\"` only)."))
+    warm_start: bool = Field(True, description=(
+        "Warm starts (continuation) reuse the neighbour's multipliers (Ipopt "
+        "`warm_start_init_point`) and begin at `warm_start_barrier`; a failed warm start "
+        "is retried cold. `false`: the neighbour's primal point only, cold options."))
+    warm_start_barrier: Annotated[float, Field(gt=0, le=1)] = Field(1e-5, description=(
+        "Ipopt's initial barrier parameter in a warm start. Small is fast where the "
+        "optimum moves little between neighbours (the seed: 10 iterations at 1e-5, 33 at "
+        "1e-2, the same optima); a multimodal problem needs a larger one not to be held "
+        "in a poor basin near the neighbour's active set."))
 
     @model_validator(mode="after")
     def _some_start(self):
@@ -194,21 +246,32 @@ class SolverConfig(_Section):
 
 
 class FlagConfig(_Section):
-    foot_slip_m: Positive = 0.05  # sideways foot travel during stance
-    double_jump_force_n: NonNegative = 1e-2  # ground force counted as "about zero"
-    no_jump_ratio: Annotated[float, Field(gt=0, lt=1)] = 0.6  # height below this share of the best neighbour
-    no_jump_min_drop_m: NonNegative = 0.02  # ... and at least this much lower
-    boundary_tol: Positive = 0.02  # relative distance to the envelope counted as on it
+    """Thresholds of the flags a design's solution raises."""
+
+    foot_slip_m: Positive = Field(0.05, description=(
+        "Sideways foot travel during stance above which a design is flagged `foot_slip` [m]."))
+    double_jump_force_n: NonNegative = Field(1e-2, description=(
+        "Ground force counted as about zero for `double_jump` [N]."))
+    no_jump_ratio: Annotated[float, Field(gt=0, lt=1)] = Field(0.6, description=(
+        "`no_jump`: a height below this share of the best neighbour's (and "
+        "`no_jump_min_drop_m` lower)."))
+    no_jump_min_drop_m: NonNegative = Field(0.02, description=(
+        "`no_jump`: a height at least this much below the best neighbour's [m] (and "
+        "below `no_jump_ratio` of it)."))
+    boundary_tol: Positive = Field(0.02, description=(
+        "Relative distance to the envelope counted as on it (`bang_bang`)."))
 
 
 class Config(_Section):
-    name: str = "custom"
-    description: str = ""
-    motor: MotorConfig
-    leg: LegConfig
-    task: TaskConfig = TaskConfig()
-    solver: SolverConfig = SolverConfig()
-    flags: FlagConfig = FlagConfig()
+    """A study's resolved configuration: labels and one model per section."""
+
+    name: str = Field("custom", description="Label (a preset's own name).")
+    description: str = Field("", description="Label: one line saying what is studied.")
+    motor: MotorConfig = Field(description="The motor (section `[motor]`).")
+    leg: LegConfig = Field(description="The leg (section `[leg]`).")
+    task: TaskConfig = Field(TaskConfig(), description="The jump (section `[task]`).")
+    solver: SolverConfig = Field(SolverConfig(), description="The solver (section `[solver]`).")
+    flags: FlagConfig = Field(FlagConfig(), description="Flag thresholds (section `[flags]`).")
 
     def fingerprint(self) -> str:
         """Stable hash of the resolved configuration."""
