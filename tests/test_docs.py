@@ -1,0 +1,23 @@
+"""The documentation that is generated from the code is up to date."""
+
+from pathlib import Path
+
+import pytest
+
+from actuopt.config_reference import COMMAND, reference_markdown, sections
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+def test_configuration_reference_is_current():
+    text = (DOCS / "configuration.md").read_text(encoding="utf-8")
+    assert text == reference_markdown(), f"docs/configuration.md is stale: run `{COMMAND}`"
+
+
+@pytest.mark.parametrize("section, model", sections(),
+                         ids=[section or "top" for section, _ in sections()])
+def test_every_key_has_a_description(section, model):
+    assert (model.__doc__ or "").strip(), f"{model.__name__} has no docstring"
+    missing = [name for name, field in model.model_fields.items()
+               if not (field.description or "").strip()]
+    assert not missing, f"{model.__name__}: no description for {', '.join(missing)}"
