@@ -13,7 +13,7 @@ discrete problem as the engine's: the probe prints the engine's best objective (
 its starts) next to each solver's, then times cold and warm solves of fatrop and of
 Ipopt on this same stage-wise program.
 
-Prints its figures; the engine does not use fatrop (see README, "Speed").
+Prints its figures; the engine does not use fatrop (see bench/README.md).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
-"""How strongly open-loop replay amplifies errors: the figures behind the README's
+"""How strongly open-loop replay amplifies errors: the figures behind docs/findings.md,
 "The physical 2DoF leg".
 
-    .venv/bin/python bench/open_loop_probe.py                       # the README's designs
+    .venv/bin/python bench/open_loop_probe.py                       # the designs of docs/findings.md
     .venv/bin/python bench/open_loop_probe.py --designs 5,5 13,1
 
 For each design it solves the jump, then replays its torque profile (the same CVODES
