@@ -34,7 +34,7 @@ def run_sweeps(actuopt: str, workers: int) -> list[dict]:
         for preset, hip, knee in SWEEPS:
             out = Path(scratch) / preset
             cmd = [actuopt, "sweep", "--preset", preset, "--hip", hip, "--out", str(out),
-                   "--quiet", "--workers", str(workers)]
+                   "--quiet", "--no-figures", "--workers", str(workers)]
             if knee:
                 cmd += ["--knee", knee]
             start = time.perf_counter()

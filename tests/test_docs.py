@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+from actuopt import result
 from actuopt.config_reference import COMMAND, reference_markdown, sections
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
@@ -21,3 +22,15 @@ def test_every_key_has_a_description(section, model):
     missing = [name for name, field in model.model_fields.items()
                if not (field.description or "").strip()]
     assert not missing, f"{model.__name__}: no description for {', '.join(missing)}"
+
+
+def test_results_reference_is_current():
+    text = (DOCS / "results.md").read_text(encoding="utf-8")
+    assert text == result.reference_markdown(), \
+        "docs/results.md is stale: run `python -m actuopt.result > docs/results.md`"
+
+
+def test_every_results_column_is_documented():
+    undocumented = [f.name for _, f in result.declarations() if not f.metadata["doc"].strip()]
+    assert not undocumented
+    assert len(set(result.columns())) == len(result.columns())  # no column twice

@@ -117,9 +117,8 @@ def oracle_config(envelope):
 
 
 def optimizer_height(config, hip):
-    """The optimizer's jump height for one design: the one call into actuopt's solver
-    (``solve.py`` is being refactored; change it here only)."""
-    from actuopt.solve import solve
+    """The optimizer's jump height for one design (the one call into actuopt's solver)."""
+    from actuopt.problem import solve
 
     result = solve(config, hip)
     assert result.success, result.status
@@ -145,16 +144,9 @@ def test_optimizer_reaches_the_exact_optimum(envelope, gear, binds):
     assert exact["height"] * (1 - 2e-3) < height < exact["height"] * (1 + 1e-4)
 
 
-BANG_BANG_IGNORES_SPEED_LIMIT = pytest.mark.xfail(strict=True, reason=(
-    "simulate.bang_bang_jump pushes with max_torque_at_speed, which for the box envelope "
-    "has no joint speed limit |w| <= S/g, while the task's box envelope keeps it: where "
-    "the limit binds the oracle reports the height of a push faster than the motor's free "
-    "speed (equal, to 1e-9, to the greedy push with the limit removed)"))
-
 
 @pytest.mark.parametrize("envelope, gear", [
-    pytest.param(envelope, gear, marks=[BANG_BANG_IGNORES_SPEED_LIMIT] if binds else [])
-    for envelope, gear, binds in ORACLE_CASES])
+    pytest.param(envelope, gear) for envelope, gear, binds in ORACLE_CASES])
 def test_bang_bang_oracle_equals_the_greedy_push(envelope, gear):
     """actuopt's own oracle (on actuopt's model) against the greedy push on the
     independent model: the same takeoff speed."""

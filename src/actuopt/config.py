@@ -21,8 +21,6 @@ from actuopt.motor import Motor, catalog, motor_from_catalog
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
-TRANSCRIPTIONS = ("hermite_simpson", "trapezoidal", "backward_euler")
-START_KINDS = ("extension", "countermovement", "zero")
 
 
 class _Section(BaseModel):

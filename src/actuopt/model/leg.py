@@ -75,10 +75,6 @@ class LegModel:
     full_dynamics: ca.Function  # (q, qd, p) -> (M, h) in full coordinates (y first)
 
     @property
-    def n_angles(self) -> int:
-        return self.dof
-
-    @property
     def n_joints(self) -> int:
         return self.dof
 
@@ -153,12 +149,29 @@ class _Converter:
                             for i in range(rows)])
 
 
-def build_leg_model(dof: int, convention: str) -> LegModel:
-    """Derive the equations of motion of the leg with ``dof`` actuated joints."""
-    if dof not in (1, 2):
-        raise ValueError(f"dof must be 1 or 2, got {dof}")
-    if convention not in CONVENTIONS:
-        raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
+@dataclass
+class _SymbolicLeg:
+    """The leg's geometry, energies and Euler-Lagrange terms in SymPy (full coordinates:
+    the foot height first, then the angles)."""
+
+    parameters: tuple
+    angles: tuple
+    rates: tuple
+    foot_height: sp.Symbol
+    foot_rate: sp.Symbol
+    hip: sp.Matrix
+    knee: sp.Matrix
+    foot: sp.Matrix
+    kinetic: sp.Expr
+    potential: sp.Expr
+    mass: sp.Matrix
+    bias: sp.Matrix
+    com_pos: sp.Matrix
+    com_vel: sp.Matrix
+
+
+def _derive(dof: int, convention: str) -> _SymbolicLeg:
+    """The Lagrangian of the leg with ``dof`` actuated joints, and its equations of motion."""
     p_sym = sp.symbols(PARAMETERS, real=True)
     par = dict(zip(PARAMETERS, p_sym))
     l1, l2 = par["thigh_length"], par["shank_length"]
@@ -199,7 +212,31 @@ def build_leg_model(dof: int, convention: str) -> LegModel:
                  + sp.Matrix([potential]).jacobian(q).T)
     total_mass = sum(masses)
     com_pos = sum((m * r for m, r in zip(masses, bodies)), sp.zeros(2, 1)) / total_mass
-    com_vel = time_derivative(com_pos)
+    return _SymbolicLeg(p_sym, angles, rates, foot_height, foot_rate, hip, knee, foot,
+                        kinetic, potential, mass, bias_full, com_pos, time_derivative(com_pos))
+
+
+def _actuation(u, x_rates, dof: int, convention: str):
+    """Generalized forces on the angles from the joint torques, and the joint speeds the
+    motors see. In the physical convention the knee torque acts between thigh and
+    shank, so it reacts on the thigh (Q_th1 = tau1 - tau2)."""
+    if dof == 2 and convention == "physical":
+        return ca.vertcat(u[0] - u[1], u[1]), ca.vertcat(x_rates[0], x_rates[1] - x_rates[0])
+    return u, x_rates
+
+
+def build_leg_model(dof: int, convention: str) -> LegModel:
+    """Derive the equations of motion of the leg with ``dof`` actuated joints."""
+    if dof not in (1, 2):
+        raise ValueError(f"dof must be 1 or 2, got {dof}")
+    if convention not in CONVENTIONS:
+        raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
+    leg = _derive(dof, convention)
+    p_sym, angles, rates = leg.parameters, leg.angles, leg.rates
+    foot_height, foot_rate = leg.foot_height, leg.foot_rate
+    hip, knee, foot = leg.hip, leg.knee, leg.foot
+    kinetic, potential, mass, bias_full = leg.kinetic, leg.potential, leg.mass, leg.bias
+    com_pos, com_vel = leg.com_pos, leg.com_vel
 
     # CasADi symbols and the translation.
     p = ca.SX.sym("p", len(PARAMETERS))
@@ -218,16 +255,8 @@ def build_leg_model(dof: int, convention: str) -> LegModel:
     mass_aa, mass_ya = stance_mass[1:, 1:], stance_mass[0, 1:]
     bias_a, bias_y = stance_bias[1:], stance_bias[0]
 
-    # Actuation: generalized forces on the angles from the joint torques, and the joint
-    # speeds the motors see. In the physical convention the knee torque acts between
-    # thigh and shank, so it reacts on the thigh (Q_th1 = tau1 - tau2).
     u = ca.SX.sym("u", dof)
-    if dof == 2 and convention == "physical":
-        actuation = ca.vertcat(u[0] - u[1], u[1])
-        joint_speed = ca.vertcat(x_rates[0], x_rates[1] - x_rates[0])
-    else:
-        actuation = u
-        joint_speed = x_rates
+    actuation, joint_speed = _actuation(u, x_rates, dof, convention)
     # Stance: y = y' = y'' = 0.
     accel = ca.solve(mass_aa, actuation - bias_a)
     ground_force = ca.mtimes(mass_ya, accel) + bias_y

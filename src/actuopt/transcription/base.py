@@ -100,9 +100,12 @@ class Transcription(ABC):
     def add_dynamics(self):
         """Add dynamics and path constraints; return the ground force expressions (row)."""
 
-    @abstractmethod
     def control_at(self, t, controls: np.ndarray, stance_time: float) -> np.ndarray:
-        """Joint torques at time ``t`` as the transcription defines them between nodes."""
+        """Joint torques at time ``t`` as the transcription defines them between nodes:
+        linear between node values (a transcription with its own rule overrides this)."""
+        grid = self.node_fractions() * stance_time
+        t = np.atleast_1d(np.asarray(t, float))
+        return np.vstack([np.interp(t, grid, row) for row in controls])
 
     def force_fractions(self) -> np.ndarray:
         """Where the ground force expressions sit, as fractions of the stance time."""
@@ -133,10 +136,6 @@ class Transcription(ABC):
         edges = self.node_fractions() * stance_time
         k = np.searchsorted(edges, np.atleast_1d(np.asarray(t, float)), side="right") - 1
         return np.clip(k, 0, self.intervals - 1)
-
-    def vector_field(self, x, u):
-        """Stance ODE ``x' = f(x, u)``, vectorized over columns."""
-        return self.stance_dynamics(x, u)[0]
 
     def stance_dynamics(self, x, u):
         """``(x', ground force)`` at the columns of ``x`` and ``u``, from one evaluation

@@ -14,6 +14,9 @@ from actuopt.transcription.base import Guess, Transcription
 
 FREE_TIME_GUESS = 0.3  # s: a typical push-off, used when the stance time is free
 PUSH_TIME = 0.3  # s: how long the guessed push lasts when the stance time is fixed
+# The countermovement guess crouches this share of the way from the start pose toward
+# the joint limits (thigh down, shank up) before it extends.
+CROUCH_DEPTH = 0.6
 
 
 def _smoothstep(s):
@@ -42,9 +45,9 @@ def initial_guess(kind: str, transcription: Transcription, parameters: np.ndarra
         waypoints = [start, straight]
     elif kind == "countermovement":
         crouch = start.copy()
-        crouch[0] = start[0] - 0.6 * (start[0] - lo[0])
+        crouch[0] = start[0] - CROUCH_DEPTH * (start[0] - lo[0])
         if n == 2:
-            crouch[1] = start[1] + 0.6 * (min(hi[1], np.pi) - start[1])
+            crouch[1] = start[1] + CROUCH_DEPTH * (min(hi[1], np.pi) - start[1])
         waypoints = [start, crouch, straight]
     else:
         raise ValueError(f"unknown initial guess {kind!r}")

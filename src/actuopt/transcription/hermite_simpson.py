@@ -67,7 +67,3 @@ class HermiteSimpson(Transcription):
     def extra_outputs(self):
         return {"midpoints": self.midpoints}
 
-    def control_at(self, t, controls, stance_time):
-        grid = self.node_fractions() * stance_time
-        t = np.atleast_1d(np.asarray(t, float))
-        return np.vstack([np.interp(t, grid, row) for row in controls])

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import casadi as ca
-import numpy as np
 
 from actuopt.transcription.base import Transcription
 
@@ -24,7 +23,3 @@ class Trapezoidal(Transcription):
         self.add_state_constraints(x[:, 1:])
         return force
 
-    def control_at(self, t, controls, stance_time):
-        t = np.atleast_1d(np.asarray(t, float))
-        grid = self.node_fractions() * stance_time
-        return np.vstack([np.interp(t, grid, row) for row in controls])
