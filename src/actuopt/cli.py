@@ -82,14 +82,23 @@ def presets():
         click.echo(f"{name:20s} {preset_data(name).get('description', '')}")
 
 
+REQUIRE_CHECK_HELP = ("Exit with status 3 when the answer failed its re-simulation check "
+                      "(the outputs are written all the same).")
+CHECK_FAILED_STATUS = 3
+
+
 @cli.command()
 @with_config
 @click.option("--hip", type=float, required=True, help="Hip (or 1DoF) gear ratio.")
 @click.option("--knee", type=float, help="Knee gear ratio (2DoF).")
 @click.option("--out", type=click.Path(file_okay=False), required=True)
 @click.option("--no-figures", is_flag=True, help="Skip the figures and animation.")
-def solve(preset, config_file, overrides, hip, knee, out, no_figures):
-    """Solve one design and write DIR/solution.json and its figures."""
+@click.option("--require-check", is_flag=True, help=REQUIRE_CHECK_HELP)
+def solve(preset, config_file, overrides, hip, knee, out, no_figures, require_check):
+    """Solve one design and write DIR/solution.json and its figures.
+
+    The first line printed says whether the design passed its re-simulation check.
+    """
     from actuopt.output import solution_record, staged_output, write_json
     from actuopt.problem import solve as solve_design
 
@@ -102,13 +111,38 @@ def solve(preset, config_file, overrides, hip, knee, out, no_figures):
         if result.success and not no_figures:
             from actuopt.plots import design_figures
             design_figures(result, config, stage / "figures")
+    click.echo(verdict(result, config))
     _report_design(result)
     click.echo(f"wrote {out}/solution.json")
+    if require_check and not result.passed:
+        raise click.exceptions.Exit(CHECK_FAILED_STATUS)
+
+
+def verdict(result, config) -> str:
+    """One line: whether the design's height passed its check, and if not why."""
+    accuracy = f"{100 * config.solver.accuracy:g}%"
+    if not result.success:
+        return f"FAILED to solve: {result.status}"
+    check = result.check
+    if result.check.passed(config.solver.accuracy):
+        return (f"passed the {accuracy} check: height {result.height_m:.4f} m "
+                f"(check error {100 * check.check_error:.2f}%)")
+    kinds = ";".join(a.value for a in result.diagnosis.artefact) or "no check"
+    refined = result.diagnosis
+    tail = ""
+    if result.passed:
+        tail = (f"; on a finer mesh it passed: {refined.refined_height_m:.4f} m "
+                f"(check error {100 * refined.refined_check_error:.2f}%)")
+    elif refined.refined:
+        tail = "; the finer mesh did not pass either"
+    error = "not computed" if check.check_error != check.check_error else \
+        f"{100 * check.check_error:.2f}% > {accuracy}"
+    return (f"FAILED the check: {kinds} (check error {error}): the optimizer's height "
+            f"{result.height_m:.4f} m is not certified{tail}")
 
 
 def _report_design(result):
     if not result.success:
-        click.echo(f"FAILED: {result.status}")
         return
     check = result.check
     flags = result.row()["flags"]
@@ -126,8 +160,10 @@ def _report_design(result):
 @click.option("--knee", metavar="START:STOP:STEP", help="Knee gear ratios (2DoF).")
 @click.option("--out", type=click.Path(file_okay=False), required=True)
 @click.option("--no-figures", is_flag=True, help="Skip the figures and animation.")
+@click.option("--require-check", is_flag=True,
+              help="Exit with status 3 when no design passed its re-simulation check.")
 @with_engine
-def sweep(preset, config_file, overrides, hip, knee, out, no_figures, **engine):
+def sweep(preset, config_file, overrides, hip, knee, out, no_figures, require_check, **engine):
     """Sweep a grid of gear ratios into DIR/results.csv and DIR/summary.json.
 
     Solved designs are kept in DIR/store.sqlite as each batch completes: running the
@@ -149,14 +185,16 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, **engine):
                                      **options)
     finally:
         options["observer"].close()
-    best = result.best
-    if best is None:
-        click.echo("no design solved")
-    else:
-        knee_text = f", knee {best.knee_ratio:g}" if config.leg.dof == 2 else ""
-        click.echo(f"best: hip {best.hip_ratio:g}{knee_text}")
+    from actuopt.study import answer_lines
+
+    for line in answer_lines(result):
+        click.echo(line)
+    best = result.best_checked or result.best
+    if best is not None:
         _report_design(best)
     click.echo(f"wrote {out}/results.csv, {out}/summary.json")
+    if require_check and result.best_checked is None:
+        raise click.exceptions.Exit(CHECK_FAILED_STATUS)
 
 
 @cli.command()
@@ -220,7 +258,7 @@ def main(argv=None):
         click.echo("actuopt: error: missing command (see actuopt --help)", err=True)
         sys.exit(2)
     try:
-        cli.main(args=args, prog_name="actuopt", standalone_mode=False)
+        status = cli.main(args=args, prog_name="actuopt", standalone_mode=False)
     except ActuoptError as exc:
         click.echo(f"actuopt: error: {exc}", err=True)
         sys.exit(2)
@@ -236,7 +274,8 @@ def main(argv=None):
         sys.exit(130)
     except click.exceptions.Exit as exc:
         sys.exit(exc.exit_code)
-    sys.exit(0)
+    # Without standalone mode Click returns a command's exit status (--require-check).
+    sys.exit(status if isinstance(status, int) else 0)
 
 
 if __name__ == "__main__":

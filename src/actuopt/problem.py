@@ -16,7 +16,7 @@ import numpy as np
 from actuopt.config import Config
 from actuopt.flags import set_design_flags
 from actuopt.model import PARAMETERS
-from actuopt.result import Check, JumpResult, StartOutcome, Trajectory
+from actuopt.result import Artefact, Check, JumpResult, StartOutcome, Trajectory
 from actuopt.simulate import resimulate
 from actuopt.task import JumpTask
 from actuopt.transcription import TRANSCRIPTIONS, Guess, RawSolution, Transcription
@@ -67,6 +67,7 @@ class JumpProblem:
         guesses = () if warm is None or warm.solution is None else (warm.solution.as_guess(),)
         runs = self.attempts(hip, knee, guesses)
         result = self.assess(hip, knee, runs)
+        result.outcomes = [self.outcome(hip, knee, run) for run in runs]
         result.solve_time_s = time.perf_counter() - started
         return result
 
@@ -159,7 +160,72 @@ def trajectory(tr: Transcription, raw: RawSolution, p) -> Trajectory:
         com_velocity=com[3])
 
 
+def refinement_config(config: Config) -> Config:
+    """The same continuous problem on a finer mesh.
+
+    Collocation: twice the intervals. Backward Euler (the paper's): Hermite-Simpson,
+    which is accurate at far fewer intervals.
+    """
+    task = config.task
+    if task.transcription == "backward_euler":
+        update = {"transcription": "hermite_simpson", "intervals": max(task.intervals // 2, 60)}
+    else:
+        update = {"intervals": 2 * task.intervals}
+    return config.model_copy(update={"task": task.model_copy(update=update)})
+
+
+def refined_here(config: Config, result: JumpResult) -> bool:
+    """Whether ``solver.refine`` re-solves this design as soon as its solution is final:
+    every solved design (``"all"``), or those failing their check (``"failed_checks"``).
+    ``no_jump`` anomalies wait for their neighbours (:func:`refine_anomalies`)."""
+    mode = config.solver.refine
+    return result.success and (mode == "all" or mode == "failed_checks"
+                               and not result.check.passed(config.solver.accuracy))
+
+
+def diagnose_design(config: Config, result: JumpResult) -> JumpResult:
+    """Artefact kinds, trapped starts and the height that passed its check (in place):
+
+    * ``local_optimum``: some start converged to a worse solution of the same discrete
+      problem than the one reported (its name is in ``trapped_starts``);
+    * ``discretization``: the check error (``simulate.resimulate``) is above
+      ``solver.accuracy``: the continuous-time answer differs from the discrete one.
+
+    ``checked_height_m`` is the height that passed its check (on the design's mesh, or
+    else on the finer one), if any.
+    """
+    accuracy = config.solver.accuracy
+    diagnosis = result.diagnosis
+    diagnosis.trapped_starts = frozenset()
+    diagnosis.checked_height_m = math.nan
+    diagnosis.artefact = frozenset()
+    if not result.success:
+        return result
+    best = result.height_m
+    diagnosis.trapped_starts = frozenset(
+        o.start for o in result.outcomes
+        if o.usable and o.height < best * (1 - config.solver.disagreement))
+    kinds = {Artefact.LOCAL_OPTIMUM} if diagnosis.trapped_starts else set()
+    if result.check.passed(accuracy):
+        diagnosis.checked_height_m = best
+    else:
+        kinds.add(Artefact.DISCRETIZATION)
+        if diagnosis.refined_check_error <= accuracy:
+            diagnosis.checked_height_m = diagnosis.refined_height_m
+    diagnosis.artefact = frozenset(kinds)
+    return result
+
+
 def solve(config: Config, hip: float, knee: float | None = None) -> JumpResult:
-    """Solve one design from every configured start and return the best, checked (a thin
+    """Solve one design as a sweep would: every configured start, the best checked,
+    re-solved on a finer mesh where ``solver.refine`` says so, then diagnosed (a thin
     wrapper of :meth:`JumpProblem.solve`)."""
-    return JumpProblem(config).solve(hip, knee)
+    result = JumpProblem(config).solve(hip, knee)
+    if refined_here(config, result):
+        refined = JumpProblem(refinement_config(config)).solve(hip, knee)
+        diagnosis = result.diagnosis
+        diagnosis.refined = True
+        diagnosis.refined_height_m = refined.height_m if refined.success else math.nan
+        diagnosis.refined_check_error = refined.check.check_error if refined.success else math.nan
+        result.solve_time_s += refined.solve_time_s
+    return diagnose_design(config, result)

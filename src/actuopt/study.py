@@ -24,7 +24,9 @@ def write_sweep(result: SweepResult, folder: Path, figures=True):
     with atomic_file(folder / "results.csv") as scratch:
         result.table.drop(columns=["success"]).to_csv(scratch, index=False)
     write_json(folder / "summary.json", sweep_summary(result))
-    best = result.best
+    # The answer: the best design that passed its check, else the optimizer's best
+    # (whose record says that it failed: its checked_height_m is null).
+    best = result.best_checked or result.best
     if best is not None:
         write_json(folder / "best_solution.json", solution_record(best, result.config))
     else:
@@ -111,6 +113,32 @@ def _ratio(result) -> str:
     if np.isnan(result.knee_ratio):
         return f"{result.hip_ratio:g}"
     return f"{result.hip_ratio:g}/{result.knee_ratio:g}"
+
+
+def answer_lines(sweep: SweepResult) -> list[str]:
+    """The sweep's answer in words: the best design that passed its check, with the
+    optimizer's best beside it (labelled unchecked) where it differs; or that none
+    passed."""
+    best, checked = sweep.best, sweep.best_checked
+    if best is None:
+        return ["no design solved"]
+    accuracy = f"{100 * sweep.config.solver.accuracy:g}%"
+    passed = int(sweep.table["checked_height_m"].notna().sum())
+    count = f"{passed} of {len(sweep.table)} designs passed the {accuracy} re-simulation check"
+    optimizer = (f"the optimizer's best, {_ratio(best)} at {best.height_m:.4f} m, is "
+                 f"unchecked (check error {100 * best.check.check_error:.2f}%)")
+    if checked is None:
+        lines = [f"no design passed the {accuracy} re-simulation check; {optimizer}"]
+        if sweep.config.leg.convention == "seed" and sweep.config.task.transcription == "backward_euler":
+            lines.append("the paper's backward Euler step fails the check by construction: "
+                         "solve the same problem accurately with "
+                         "--set task.transcription='\"hermite_simpson\"' --set task.intervals=100")
+        return lines
+    lines = [f"best checked: {_ratio(checked)} at {checked.diagnosis.checked_height_m:.4f} m "
+             f"({count})"]
+    if checked is not best:
+        lines.append(optimizer)
+    return lines
 
 
 def _best_text(sweep: SweepResult) -> str:

@@ -1,14 +1,6 @@
 """After the solves: refinement on a finer mesh, the cross-design ``no_jump`` flag, and
-the diagnosis of each design's artefacts and checked height.
-
-* ``local_optimum``: some start converged to a worse solution of the same discrete
-  problem than the one reported (its name is in ``trapped_starts``);
-* ``discretization``: the design's check error (``simulate.resimulate``) is above
-  ``solver.accuracy``: the continuous-time answer differs from the discrete one.
-
-``checked_height_m`` is the height that passed its check (on the design's mesh, or
-else on the finer one), if any.
-"""
+each design's diagnosis (:func:`actuopt.problem.diagnose_design`: artefacts, trapped
+starts, the height that passed its check)."""
 
 from __future__ import annotations
 
@@ -18,37 +10,14 @@ import time
 from actuopt.config import Config
 from actuopt.execution import Backend, Task
 from actuopt.guard import DesignTimeout, deadline, failure_reason
-from actuopt.problem import JumpProblem
-from actuopt.result import Artefact, Flag, JumpResult
+from actuopt.problem import JumpProblem, diagnose_design, refined_here, refinement_config
+from actuopt.result import Flag, JumpResult
 from actuopt.sweep.tasks import prebuild, report_lost, run_tasks
 
 # Refinements (a few cold solves on a finer mesh each) go to the workers this many a task.
 REFINE_DESIGNS = 2
 # Grid neighbours of a design (for no_jump).
 _AROUND = ((1, 0), (-1, 0), (0, 1), (0, -1))
-
-
-def refinement_config(config: Config) -> Config:
-    """The same continuous problem on a finer mesh.
-
-    Collocation: twice the intervals. Backward Euler (the paper's): Hermite-Simpson,
-    which is accurate at far fewer intervals.
-    """
-    task = config.task
-    if task.transcription == "backward_euler":
-        update = {"transcription": "hermite_simpson", "intervals": max(task.intervals // 2, 60)}
-    else:
-        update = {"intervals": 2 * task.intervals}
-    return config.model_copy(update={"task": task.model_copy(update=update)})
-
-
-def refined_here(config: Config, result: JumpResult) -> bool:
-    """Whether ``solver.refine`` re-solves this design as soon as its solution is final:
-    every solved design (``"all"``), or those failing their check (``"failed_checks"``).
-    ``no_jump`` anomalies wait for their neighbours (:func:`refine_anomalies`)."""
-    mode = config.solver.refine
-    return result.success and (mode == "all" or mode == "failed_checks"
-                               and not result.check.passed(config.solver.accuracy))
 
 
 def refine(config: Config, results: dict, keys, timeout=None, backend: Backend | None = None,
@@ -119,24 +88,6 @@ def cross_design_flags(config: Config, results: dict):
 
 
 def diagnose(config: Config, results: dict):
-    """Artefact kinds, trapped starts, and the height that passed its check."""
-    accuracy = config.solver.accuracy
+    """Artefact kinds, trapped starts, and the height that passed its check, per design."""
     for result in results.values():
-        diagnosis = result.diagnosis
-        diagnosis.trapped_starts = frozenset()
-        diagnosis.checked_height_m = math.nan
-        diagnosis.artefact = frozenset()
-        if not result.success:
-            continue
-        best = result.height_m
-        diagnosis.trapped_starts = frozenset(
-            o.start for o in result.outcomes
-            if o.usable and o.height < best * (1 - config.solver.disagreement))
-        kinds = {Artefact.LOCAL_OPTIMUM} if diagnosis.trapped_starts else set()
-        if result.check.passed(accuracy):
-            diagnosis.checked_height_m = best
-        else:
-            kinds.add(Artefact.DISCRETIZATION)
-            if diagnosis.refined_check_error <= accuracy:
-                diagnosis.checked_height_m = diagnosis.refined_height_m
-        diagnosis.artefact = frozenset(kinds)
+        diagnose_design(config, result)
