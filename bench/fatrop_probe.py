@@ -25,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from actuopt.config import load_config
-from actuopt.solve import DesignSolver
+from actuopt.problem import JumpProblem
 from actuopt.transcription.guess import initial_guess
 
 
@@ -99,7 +99,7 @@ def main():
             or task_config.mesh_grading != 1 or task_config.torque_smoothing != 0):
         raise SystemExit("the probe is for the seed presets: fixed-time backward Euler on a "
                          "uniform mesh, no torque-rate price")
-    engine = DesignSolver(config)
+    engine = JumpProblem(config)
     task, intervals = engine.task, config.task.intervals
     knee = args.knee if task.dof == 2 else None
     nlp, equality, bounds = stagewise_program(task, intervals)

@@ -20,13 +20,14 @@ import numpy as np
 
 from actuopt.config import load_config
 from actuopt.simulate import resimulate
-from actuopt.solve import DesignSolver
+from actuopt.problem import JumpProblem
 
 STEP = 1e-6
 
 
-def growth(solver: DesignSolver, hip: float, knee: float | None):
-    result, raw = solver.solve(hip, knee)
+def growth(solver: JumpProblem, hip: float, knee: float | None):
+    result = solver.solve(hip, knee)
+    raw = result.solution
     if raw is None:  # no start converged: nothing to replay
         return result, []
     p = solver.task.parameters(hip, knee)
@@ -49,7 +50,7 @@ def main():
                         default=["5,5", "9,9", "21,11", "5,13", "3,5", "13,1", "7,3", "5,1"],
                         help="HIP,KNEE pairs (HIP alone for 1DoF)")
     args = parser.parse_args()
-    solver = DesignSolver(load_config(args.preset))
+    solver = JumpProblem(load_config(args.preset))
     for text in args.designs:
         ratios = [float(v) for v in text.split(",")]
         hip, knee = ratios[0], (ratios[1] if len(ratios) > 1 else None)
@@ -58,7 +59,7 @@ def main():
             print(f"{text:>8}: failed ({result.status})")
             continue
         print(f"{text:>8}: height {result.height_m:.4f} m, re-simulation error "
-              f"{result.resim_error:.2%}, perturbation growth by takeoff "
+              f"{result.check.resim_error:.2%}, perturbation growth by takeoff "
               + ", ".join(f"{f:.1e}" for f in factors))
 
 

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from actuopt.config import load_config
-from actuopt.solve import DesignSolver
+from actuopt.problem import JumpProblem
 from actuopt.sweep import parse_range, run_sweep
 from actuopt.transcription import TRANSCRIPTIONS
 from actuopt.transcription.guess import initial_guess
@@ -69,8 +69,8 @@ def engine_sweep(config, hips, knees, workers=None) -> dict:
     return {"designs": len(table), "elapsed_s": elapsed, "designs_per_s": len(table) / elapsed,
             "failed": int((~table["success"]).sum()),
             "checked": int(table["checked_height_m"].notna().sum()),
-            "best": None if best is None else [best["hip_ratio"], best["knee_ratio"],
-                                               best["height_m"]],
+            "best": None if best is None else [best.hip_ratio, best.knee_ratio,
+                                               best.height_m],
             "heights": table["height_m"].tolist()}
 
 
@@ -91,7 +91,7 @@ def compare(args) -> dict:
 
 def warm_solves(name, hip_text, knee=None, steps=None) -> dict:
     config = load_config(name)
-    solver = DesignSolver(config)
+    solver = JumpProblem(config)
     tr = solver.transcription
     hips = parse_range(hip_text)
     two = config.leg.dof == 2
