@@ -152,6 +152,9 @@ def sweep_summary(sweep) -> dict:
         "fingerprint": sweep.config.fingerprint(),
         "config": sweep.config.model_dump(mode="json"),
     }
+    from actuopt.answer import answer_record
+
+    summary["answer"] = answer_record(table, sweep.config)
     if best is not None:
         # `best`: the optimizer's best height; `best_checked`: the best height that
         # passed its re-simulation check (after refinement), the answer to rely on.

@@ -100,8 +100,15 @@ class Check:
     feedback_energy: float = declared(report=True,
         doc="the tracked replay's feedback work over the planned torques' gross work")
     tracked_status: str = declared("", doc="how the tracked replay ended ('ok' or why not)")
+    tracked_min_ground_force_n: float = declared(
+        unit="N", doc="smallest ground force of the tracked replay (at the interval ends)")
+    feedback_envelope_excess: float = declared(
+        doc="how far the tracked replay's torque leaves the envelope, relative to the limit")
     check_error: float = declared(report=True,
-        doc="open-loop error, or if smaller the tracked one: what solver.accuracy bounds")
+        doc="the smaller error of the replays that may pass (ground force held, feedback "
+            "within the envelope): what solver.accuracy bounds; empty if neither may")
+    passed_by: str = declared("", report=True,
+                              doc="the replay that passed: open_loop, tracked, or empty")
 
     @classmethod
     def from_resimulation(cls, out: dict) -> "Check":
@@ -109,7 +116,10 @@ class Check:
                    resim_min_ground_force_n=out["resim_min_ground_force"],
                    resim_status=out["resim_status"], tracked_height_m=out["tracked_height"],
                    tracked_error=out["tracked_error"], feedback_energy=out["feedback_energy"],
-                   tracked_status=out["tracked_status"], check_error=out["check_error"])
+                   tracked_status=out["tracked_status"],
+                   tracked_min_ground_force_n=out["tracked_min_ground_force"],
+                   feedback_envelope_excess=out["feedback_envelope_excess"],
+                   check_error=out["check_error"], passed_by=out["passed_by"])
 
     def passed(self, accuracy: float) -> bool:
         """Whether the check error is within ``accuracy`` (a NaN error never passes)."""

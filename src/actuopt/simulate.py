@@ -10,7 +10,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from actuopt.model import GRAVITY, PARAMETERS
-from actuopt.motor import max_torque_at_speed
+from actuopt.motor import envelope_slack, max_torque_at_speed
 from actuopt.task import TASK_PARAMETERS, JumpTask
 from actuopt.task.jump import leg_model
 
@@ -54,18 +54,8 @@ def _stance_integrator(dof: int, convention: str, intervals: int) -> ca.Function
 
 
 @functools.lru_cache(maxsize=16)
-def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Function:
-    """The stance under the solution's torque plus a feedback holding it on its plan.
-
-    Within each interval the planned angles are the cubic Hermite polynomial through the
-    node angles and rates (a Hermite-Simpson solution's own interpolant), and the feedback
-    is critically damped at ``bandwidth`` rad/s in the leg's own inertia,
-    ``A u_fb = M (bandwidth**2 e + 2 bandwidth e')``, so that one bandwidth suits every gear
-    ratio. Two quadratures: the feedback's net work (what decides the energy at takeoff, and
-    so the height), and the work of the planned torques counted gross, joint by joint
-    (a weak leg may end its stance with less energy than it started with).
-    Returns (x0, per-interval parameters) -> (interval end states, work per interval).
-    """
+def _tracking_terms(dof: int, convention: str) -> dict:
+    """The tracked replay's symbols and expressions (see :func:`_tracking_integrator`)."""
     model, n = leg_model(dof, convention), dof
     x = ca.SX.sym("x", model.n_state)
     s = ca.SX.sym("s")
@@ -86,10 +76,30 @@ def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Functi
     feedback = ca.solve(actuation, ca.mtimes(inertia, bandwidth**2 * angle_error
                                              + 2 * bandwidth * rate_error))
     torque = u_start + s * (u_end - u_start) + feedback
+    parameters = ca.vertcat(u_start, u_end, h, plan_start, plan_end, bandwidth, mp)
+    return {"model": model, "x": x, "s": s, "h": h, "p": parameters, "mp": mp,
+            "torque": torque, "feedback": feedback}
+
+
+@functools.lru_cache(maxsize=16)
+def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Function:
+    """The stance under the solution's torque plus a feedback holding it on its plan.
+
+    Within each interval the planned angles are the cubic Hermite polynomial through the
+    node angles and rates (a Hermite-Simpson solution's own interpolant), and the feedback
+    is critically damped at ``bandwidth`` rad/s in the leg's own inertia,
+    ``A u_fb = M (bandwidth**2 e + 2 bandwidth e')``, so that one bandwidth suits every gear
+    ratio. Two quadratures: the feedback's net work (what decides the energy at takeoff, and
+    so the height), and the work of the planned torques counted gross, joint by joint
+    (a weak leg may end its stance with less energy than it started with).
+    Returns (x0, per-interval parameters) -> (interval end states, work per interval).
+    """
+    terms = _tracking_terms(dof, convention)
+    model, x, h, n = terms["model"], terms["x"], terms["h"], dof
+    torque, feedback = terms["torque"], terms["feedback"]
     speed = model.joint_speed(x)
-    dae = {"x": x, "t": s,
-           "p": ca.vertcat(u_start, u_end, h, plan_start, plan_end, bandwidth, mp),
-           "ode": h * ca.vertcat(x[n:], model.acceleration(x, torque, mp)),
+    dae = {"x": x, "t": terms["s"], "p": terms["p"],
+           "ode": h * ca.vertcat(x[n:], model.acceleration(x, torque, terms["mp"])),
            "quad": h * ca.vertcat(ca.dot(feedback, speed),
                                   ca.sum1(ca.fabs((torque - feedback) * speed)))}
     step = ca.integrator("tracked_interval", "cvodes", dae, 0.0, 1.0,
@@ -98,6 +108,13 @@ def _tracking_integrator(dof: int, convention: str, intervals: int) -> ca.Functi
     p = ca.MX.sym("p", step.size1_in("p"))
     out = step(x0=x0, p=p)
     return ca.Function("step", [x0, p], [out["xf"], out["qf"]]).mapaccum("tracked", intervals)
+
+
+@functools.lru_cache(maxsize=16)
+def _tracked_torque(dof: int, convention: str) -> ca.Function:
+    """(state, interval fraction s, per-interval parameters) -> the tracked replay's torque."""
+    terms = _tracking_terms(dof, convention)
+    return ca.Function("tracked_torque", [terms["x"], terms["s"], terms["p"]], [terms["torque"]])
 
 
 def _torque_profile(transcription, raw):
@@ -135,9 +152,11 @@ def resimulate(task: JumpTask, transcription, raw, parameters,
       had to add: a plan the true dynamics cannot follow (one that invents energy
       between the nodes) needs a lot; a consistent plan needs almost none.
 
-    ``check_error`` is what the sweep's accuracy bound applies to: the open-loop error,
-    or, if smaller, the larger of the tracked height error and the feedback's share of
-    the work. ``bandwidth`` [rad/s] defaults to the task's ``solver.tracking_bandwidth``.
+    ``check_error`` is what the sweep's accuracy bound applies to: the smaller error of
+    the replays that may pass a design (:func:`admissible_errors`; the tracked replay's
+    error is the larger of its height error and the feedback's share of the work), NaN
+    if neither may; ``passed_by`` names the replay that passed (the one of the smaller
+    error), or is empty. ``bandwidth`` [rad/s] defaults to ``solver.tracking_bandwidth``.
     """
     if bandwidth is None:
         bandwidth = task.config.solver.tracking_bandwidth
@@ -154,9 +173,10 @@ def resimulate(task: JumpTask, transcription, raw, parameters,
     out.update(_tracked(task, x0, profile + [plan[:, :-1], plan[:, 1:],
                                              np.full((1, intervals), float(bandwidth))],
                         model_columns, planned, parameters))
-    tracked = max(out["tracked_error"], out["feedback_energy"])  # both NaN or both numbers
-    known = [c for c in (out["resim_error"], tracked) if not math.isnan(c)]
-    out["check_error"] = min(known) if known else math.nan
+    errors = admissible_errors(task.config, out)
+    out["check_error"] = min(errors.values()) if errors else math.nan
+    passing = {name: e for name, e in errors.items() if e <= task.config.solver.accuracy}
+    out["passed_by"] = min(passing, key=passing.get) if passing else ""
     return out
 
 
@@ -193,10 +213,13 @@ def _open_loop(task, x0, profile, model_columns, planned, parameters) -> dict:
 def _tracked(task, x0, inputs, model_columns, planned, parameters) -> dict:
     nan = math.nan
     out = {"tracked_status": "ok", "tracked_height": nan, "tracked_error": nan,
-           "feedback_energy": nan}
-    integrate = _tracking_integrator(task.dof, task.convention, model_columns.shape[1])
+           "feedback_energy": nan, "tracked_min_ground_force": nan,
+           "feedback_envelope_excess": nan}
+    intervals = model_columns.shape[1]
+    integrate = _tracking_integrator(task.dof, task.convention, intervals)
+    columns = np.vstack(inputs + [model_columns])
     try:
-        ends, work = integrate(x0, np.vstack(inputs + [model_columns]))
+        ends, work = integrate(x0, columns)
     except RuntimeError as exc:
         out["tracked_status"] = _gave_up(exc)
         return out
@@ -207,9 +230,52 @@ def _tracked(task, x0, inputs, model_columns, planned, parameters) -> dict:
     height = task.height(ends[:, -1], parameters)
     feedback_work, planned_work = work
     share = abs(feedback_work) / planned_work if planned_work > 0 else math.inf
+    # What the held leg did at the interval ends: its torque (plan plus feedback), the
+    # ground force under it, and how far that torque leaves the motor envelope.
+    torque = np.asarray(_tracked_torque(task.dof, task.convention).map(intervals)(
+        ends, np.ones((1, intervals)), columns))
+    forces = np.asarray(task.model.ground_force.map(intervals)(ends, torque, model_columns[:, 0]))
     out.update(tracked_height=height, tracked_error=_relative_error(planned, height),
-               feedback_energy=float(share))
+               feedback_energy=float(share), tracked_min_ground_force=float(forces.min()),
+               feedback_envelope_excess=envelope_excess(task, ends, torque, parameters))
     return out
+
+
+def envelope_excess(task: JumpTask, states, torque, parameters) -> float:
+    """How far joint torques ``torque`` at ``states`` leave the motor envelope: the
+    largest violation of any of its limits, relative to that limit's scale (the peak
+    torque g*Ts, the top speed S/g, the line's intercept g*b); 0 inside it."""
+    motor = task.motor
+    speeds = np.asarray(task.model.joint_speed.map(states.shape[1])(states))
+    worst = 0.0
+    for j, (gear, sides) in enumerate(zip(task.gears(parameters), task.line_sides)):
+        gear = float(gear)
+        slacks = envelope_slack(torque[j], speeds[j], gear, motor.saturation_torque,
+                                motor.free_speed, motor.line_intercept, motor.line_slope,
+                                task.envelope, sides)
+        scales = [gear * motor.saturation_torque] * 2 + [motor.free_speed / gear] * 2
+        scales += [gear * motor.line_intercept] * (len(slacks) - 4)
+        worst = max(worst, max(float(np.max(-np.asarray(slack) / scale))
+                               for slack, scale in zip(slacks, scales)))
+    return worst
+
+
+def admissible_errors(config, out: dict) -> dict[str, float]:
+    """The height errors of the replays that may pass a design: a replay counts only if
+    it keeps the ground force above ``-solver.ground_force_tol`` of the leg's weight
+    (pulling on the ground is not a jump) and, held on the plan, its torque inside the
+    envelope within ``solver.feedback_envelope_tol``."""
+    leg, solver = config.leg, config.solver
+    weight = GRAVITY * (leg.body_mass + leg.thigh_mass + leg.shank_mass)
+    least_force = -solver.ground_force_tol * weight
+    errors = {}
+    if out["resim_min_ground_force"] >= least_force:
+        errors["open_loop"] = out["resim_error"]
+    if out["tracked_min_ground_force"] >= least_force \
+            and out["feedback_envelope_excess"] <= solver.feedback_envelope_tol:
+        # Both the height and the energy the feedback added must be small.
+        errors["tracked"] = max(out["tracked_error"], out["feedback_energy"])
+    return {name: error for name, error in errors.items() if not math.isnan(error)}
 
 
 def bang_bang_jump(task: JumpTask, hip: float, samples: int = 4000) -> dict:

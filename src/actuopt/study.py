@@ -5,8 +5,6 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-import numpy as np
-
 from actuopt.config import Config, load_config
 from actuopt.errors import ActuoptError
 from actuopt.execution import Backend, make_backend
@@ -109,49 +107,11 @@ STUDIES = [
 ]
 
 
-def _ratio(result) -> str:
-    if np.isnan(result.knee_ratio):
-        return f"{result.hip_ratio:g}"
-    return f"{result.hip_ratio:g}/{result.knee_ratio:g}"
-
-
 def answer_lines(sweep: SweepResult) -> list[str]:
-    """The sweep's answer in words: the best design that passed its check, with the
-    optimizer's best beside it (labelled unchecked) where it differs; or that none
-    passed."""
-    best, checked = sweep.best, sweep.best_checked
-    if best is None:
-        return ["no design solved"]
-    accuracy = f"{100 * sweep.config.solver.accuracy:g}%"
-    passed = int(sweep.table["checked_height_m"].notna().sum())
-    count = f"{passed} of {len(sweep.table)} designs passed the {accuracy} re-simulation check"
-    optimizer = (f"the optimizer's best, {_ratio(best)} at {best.height_m:.4f} m, is "
-                 f"unchecked (check error {100 * best.check.check_error:.2f}%)")
-    if checked is None:
-        lines = [f"no design passed the {accuracy} re-simulation check; {optimizer}"]
-        if sweep.config.leg.convention == "seed" and sweep.config.task.transcription == "backward_euler":
-            lines.append("the paper's backward Euler step fails the check by construction: "
-                         "solve the same problem accurately with "
-                         "--set task.transcription='\"hermite_simpson\"' --set task.intervals=100")
-        return lines
-    lines = [f"best checked: {_ratio(checked)} at {checked.diagnosis.checked_height_m:.4f} m "
-             f"({count})"]
-    if checked is not best:
-        lines.append(optimizer)
-    return lines
+    """The sweep's answer in words (:func:`actuopt.answer.answer_lines`)."""
+    from actuopt.answer import answer_lines as lines
 
-
-def _best_text(sweep: SweepResult) -> str:
-    best, checked = sweep.best, sweep.best_checked
-    if best is None:
-        return "no design solved"
-    text = (f"best {_ratio(best):>9s} {best.height_m:.3f} m "
-            f"(check error {100 * best.check.check_error:.1f}%)")
-    n = int(sweep.table["checked_height_m"].notna().sum())
-    if checked is None:
-        return text + f"; no design passed the {100 * sweep.config.solver.accuracy:g}% check"
-    return text + (f"; best checked {_ratio(checked)} {checked.diagnosis.checked_height_m:.3f} m "
-                   f"({n}/{len(sweep.table)} designs checked)")
+    return lines(sweep.table, sweep.config)
 
 
 def run_default_study(out: Path, figures=True, studies=STUDIES, *,
@@ -178,10 +138,10 @@ def run_default_study(out: Path, figures=True, studies=STUDIES, *,
                                          backend=backend, timeout=timeout, force=force,
                                          observer=observer)
             found[name] = result
-            lines.append(f"{name:26s} {_best_text(result)}")
+            lines += [name, *(f"    {line}" for line in answer_lines(result)), ""]
     finally:
         backend.close()
-    lines += ["", *_comparison(found)]
+    lines += _comparison(out, found)
     with atomic_file(out / "summary.txt") as scratch:
         scratch.write_text("\n".join(lines) + "\n")
     from actuopt.report import write_study_report
@@ -207,19 +167,15 @@ COMPARISONS = (("seed-1dof", "mini-cheetah-1dof"),
                ("seed-2dof-fine", "mini-cheetah-2dof-fine"))
 
 
-def _comparison(found: dict) -> list[str]:
-    """Seed vs physical, stated from the numbers."""
+def _comparison(out: Path, found: dict) -> list[str]:
+    """Each pair of COMPARISONS in words, by the report's rule (from the folders)."""
+    from actuopt.report.content import read_sweep_folder
+    from actuopt.report.study import comparison_sentences
+
     lines = []
-    for seed, physical in COMPARISONS:
-        if seed not in found or physical not in found:
-            continue
-        a = found[seed].best
-        b = found[physical].best_checked or found[physical].best
-        if a is None or b is None:
-            continue
-        height_b = b.diagnosis.checked_height_m if b.passed else b.height_m
-        change = "the same" if _ratio(a) == _ratio(b) else f"{_ratio(b)} instead of {_ratio(a)}"
-        lines.append(f"{physical} vs {seed}: best ratio {change}; height "
-                     f"{height_b:.3f} m vs {a.height_m:.3f} m "
-                     f"({100 * (height_b / a.height_m - 1):+.0f}%)")
+    for seed, other in COMPARISONS:
+        if seed in found and other in found:
+            sentences = comparison_sentences(seed, read_sweep_folder(out / seed), other,
+                                             read_sweep_folder(out / other))
+            lines += [f"{other} vs {seed}", *(f"    {line}" for line in sentences), ""]
     return lines

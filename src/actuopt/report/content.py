@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from actuopt.answer import answer_lines, ranking_column, ratio_text
 from actuopt.config import Config, build_config
 from actuopt.errors import ActuoptError
 from actuopt.motor import catalog, envelope_polygon
@@ -42,17 +43,8 @@ class SweepFolder:
 
     @property
     def ranking_column(self) -> str:
-        """Checked heights when any design passed its check, else the optimizer's.
-
-        The paper's own formulation (``seed`` convention) is ranked as the paper ranks
-        it, by the optimizer's heights, unless every solved design passed: its Euler step
-        fails the check by construction, and the few designs that pass (weak ones, at
-        high ratios) are no answer.
-        """
-        passed = self.table["checked_height_m"].notna()
-        if self.config.leg.convention == "seed" and (passed != self.table["success"]).any():
-            return "height_m"
-        return "checked_height_m" if passed.any() else "height_m"
+        """The height the designs are ranked by (:func:`actuopt.answer.ranking_column`)."""
+        return ranking_column(self.table, self.config)
 
 
 def read_sweep_folder(folder: Path) -> SweepFolder:
@@ -137,12 +129,6 @@ def _duration(seconds) -> str:
 
 # ---------------------------------------------------------------- the answer
 
-def ratio_text(row, dof: int) -> str:
-    if dof == 1:
-        return f"{row['hip_ratio']:.6g}"
-    return f"hip {row['hip_ratio']:.6g} / knee {row['knee_ratio']:.6g}"
-
-
 def ranked(sweep: SweepFolder) -> pd.DataFrame:
     """Solved designs with a ranking height, best first."""
     column = sweep.ranking_column
@@ -151,36 +137,23 @@ def ranked(sweep: SweepFolder) -> pd.DataFrame:
 
 
 def answer_sentences(sweep: SweepFolder) -> list[str]:
-    """The answer first, in words built from the numbers."""
+    """The answer first (in the words of :func:`actuopt.answer.answer_lines`), then how
+    far the next designs are, how many lie within 1% of the best, and failures."""
     table, dof, column = sweep.table, sweep.dof, sweep.ranking_column
+    lines = answer_lines(table, sweep.config)
     order = ranked(sweep)
-    accuracy = 100 * sweep.config.solver.accuracy
-    if order.empty:
-        return [f"No design of the {len(table)} solved."]
-    best = order.iloc[0]
-    height = best[column]
-    lines = []
-    if column == "checked_height_m":
-        lines.append(f"Best design: {ratio_text(best, dof)}, {height:.3f} m "
-                     f"(passed the {accuracy:g}% re-simulation check; "
-                     f"{int(table[column].notna().sum())} of {len(table)} designs passed).")
-        top = table[table["success"]].sort_values("height_m", ascending=False).iloc[0]
-        if top[column] != top[column]:  # NaN: the optimizer's best failed its check
-            lines.append(f"The optimizer's highest design, {ratio_text(top, dof)} "
-                         f"({top['height_m']:.3f} m), failed its check "
-                         f"(check error {100 * top['check_error']:.1f}%).")
-    else:
-        lines.append(f"Best design: {ratio_text(best, dof)}, {height:.3f} m by the optimizer; "
-                     f"no design passed the {accuracy:g}% re-simulation check, so no height "
-                     f"here is certified (check error {100 * best['check_error']:.1f}%).")
     if len(order) > 1:
+        best = order.iloc[0]
+        height = best[column]
+        kind = "checked heights" if column == "checked_height_m" else "the optimizer's heights"
         others = [f"{ratio_text(row, dof)} {row[column]:.3f} m "
                   f"({100 * (row[column] / height - 1):+.2f}%)"
                   for _, row in order.iloc[1:NEXT_BEST_COUNT].iterrows()]
-        lines.append("Next best: " + "; ".join(others) + ".")
+        lines.append(f"Next best, by {kind}: " + "; ".join(others) + ".")
         near = order[order[column] >= (1 - NEAR_BEST) * height]
         lines.append(f"{len(near)} design{'s' if len(near) != 1 else ''} within "
-                     f"{100 * NEAR_BEST:g}% of the best: " + span_text(near, dof) + ".")
+                     f"{100 * NEAR_BEST:g}% of {ratio_text(best, dof)}: "
+                     + span_text(near, dof) + ".")
     failed = int((~table["success"]).sum())
     warned = sum(flagged(table["flags"], WARNING_FLAGS))
     if failed or warned:
