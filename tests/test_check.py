@@ -10,21 +10,21 @@ from scipy.interpolate import CubicHermiteSpline
 from actuopt.config import load_config
 from actuopt.model import PARAMETERS
 from actuopt.simulate import resimulate
-from actuopt.solve import DesignSolver, solve
+from actuopt.problem import JumpProblem, solve
 
 
 @pytest.fixture(scope="module")
 def one_dof():
     """A solved 1DoF design (open-loop stable, accurate mesh) and what checks it."""
-    solver = DesignSolver(load_config("mini-cheetah-1dof"))
-    result, raw = solver.solve(10.5)
-    return solver, raw, solver.task.parameters(10.5)
+    problem = JumpProblem(load_config("mini-cheetah-1dof"))
+    result = problem.solve(10.5)
+    return problem, result.solution, problem.task.parameters(10.5)
 
 
 def test_a_consistent_plan_needs_almost_no_feedback(one_dof):
-    solver, raw, p = one_dof
-    check = resimulate(solver.task, solver.transcription, raw, p)
-    planned = solver.task.height(raw.states[:, -1], p)
+    problem, raw, p = one_dof
+    check = resimulate(problem.task, problem.transcription, raw, p)
+    planned = problem.task.height(raw.states[:, -1], p)
     assert check["resim_error"] < 1e-4
     assert check["tracked_height"] == pytest.approx(planned, rel=1e-3)
     assert check["feedback_energy"] < 1e-3
@@ -35,8 +35,8 @@ def test_both_replays_agree_with_scipy(one_dof):
     """The CVODES replays against SciPy's DOP853, with the plan interpolated by SciPy's
     own cubic Hermite spline and the feedback written out here: a second path through
     the integration, the interpolant and the feedback."""
-    solver, raw, p = one_dof
-    task, tr = solver.task, solver.transcription
+    problem, raw, p = one_dof
+    task, tr = problem.task, problem.transcription
     model, mp, bandwidth = task.model, p[: len(PARAMETERS)], 300.0
     stance = raw.stance_time
     edges = tr.node_fractions() * stance
@@ -79,10 +79,10 @@ def test_the_tracked_replay_sees_torque_the_plan_does_not_have(one_dof, scale):
     """Scale the torque profile by 5% but keep the planned states: the plan is then
     inconsistent with its torques. Held on the plan, the leg needs the feedback to
     supply (or absorb) about the missing share of the work, so the check fails."""
-    solver, raw, p = one_dof
+    problem, raw, p = one_dof
     altered = copy.copy(raw)
     altered.controls = raw.controls * scale
-    check = resimulate(solver.task, solver.transcription, altered, p)
+    check = resimulate(problem.task, problem.transcription, altered, p)
     assert check["tracked_error"] < 0.01  # the feedback keeps it on the plan ...
     assert 0.02 < check["feedback_energy"] < 0.1  # ... by doing a few % of the work
     assert check["resim_error"] > 0.02  # and open loop, the height is off
@@ -96,10 +96,11 @@ def test_an_open_loop_unstable_plan_passes_the_tracked_check():
     the work."""
     result = solve(load_config("mini-cheetah-2dof"), 13.0, 1.0)
     assert result.success
-    assert not result.resim_error < 1.0  # open loop it diverges (inf) or lands far off
-    assert result.tracked_error < 0.005
-    assert result.feedback_energy < 0.005
-    assert result.check_error == max(result.tracked_error, result.feedback_energy)
+    check = result.check
+    assert not check.resim_error < 1.0  # open loop it diverges (inf) or lands far off
+    assert check.tracked_error < 0.005
+    assert check.feedback_energy < 0.005
+    assert check.check_error == max(check.tracked_error, check.feedback_energy)
 
 
 def test_a_plan_the_leg_cannot_follow_fails_both_checks():
@@ -109,9 +110,9 @@ def test_a_plan_the_leg_cannot_follow_fails_both_checks():
     result = solve(load_config("mini-cheetah-2dof", overrides=["task.intervals=40"]),
                    5.0, 1.0)
     assert result.success
-    assert not result.resim_error < 1.0
-    assert result.feedback_energy > 0.03
-    assert result.check_error > 0.03
+    assert not result.check.resim_error < 1.0
+    assert result.check.feedback_energy > 0.03
+    assert result.check.check_error > 0.03
 
 
 def test_the_feedback_bandwidth_is_a_setting():

@@ -1,19 +1,15 @@
-"""The command line: outputs, and one-line errors with exit status 2."""
+"""The command line: outputs, and one-line errors with exit status 2.
+
+The bad-input tests run each command both in this process (``actuopt.cli.main``) and
+as a subprocess (marked ``process``): see the ``run_cli`` fixture.
+"""
 
 import json
-import os
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
 
-ACTUOPT = [sys.executable, "-m", "actuopt.cli"]
-
-
-def run(*args, cwd=None):
-    return subprocess.run(ACTUOPT + list(args), capture_output=True, text=True, cwd=cwd,
-                          env={**os.environ, "MPLBACKEND": "Agg"})
+from helpers import actuopt_cli, assert_one_line_exit_2
 
 
 @pytest.mark.parametrize("args, message", [
@@ -53,25 +49,15 @@ def run(*args, cwd=None):
     # The address is checked before DIR is made.
     (["run", "--scheduler", "notaurl"], "malformed Dask scheduler address"),
 ])
-def test_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
+def test_bad_input_is_one_line_and_exit_2(run_cli, tmp_path, args, message):
     out = tmp_path / "out"
-    proc = run(*args, "--out", str(out))
-    assert proc.returncode == 2, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    assert message in lines[0]
-    assert "Traceback" not in proc.stderr
+    status, _, stderr = run_cli(*args, "--out", str(out))
+    assert_one_line_exit_2(status, stderr, message)
     assert not out.exists()
     assert list(tmp_path.iterdir()) == []  # no scratch folder left either
 
 
-def _one_line_exit_2(proc, message):
-    assert proc.returncode == 2, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], proc.stderr
-
-
-def test_bad_files_and_folders_are_one_line_and_exit_2(tmp_path):
+def test_bad_files_and_folders_are_one_line_and_exit_2(run_cli, tmp_path):
     (tmp_path / "binary.toml").write_bytes(b"\xff\xfe motor")
     (tmp_path / "flat.csv").write_text("speed,torque\n0,0\n1,0\n2,0\n3,0\n")
     (tmp_path / "curve.csv").write_text("0,3\n50,3\n100,2\n150,1\n190,0\n")
@@ -100,31 +86,32 @@ def test_bad_files_and_folders_are_one_line_and_exit_2(tmp_path):
          "must name a folder of its own"),
     ]
     for args, message in cases:
-        proc = run(*args, cwd=tmp_path)
-        _one_line_exit_2(proc, message)
+        status, _, stderr = run_cli(*args, cwd=tmp_path)
+        assert_one_line_exit_2(status, stderr, message)
     assert sorted(p.name for p in tmp_path.iterdir()) == before
     assert (tmp_path / "thesis" / "chapter1.tex").read_text() == "mine"
 
 
-def test_solve_replaces_its_own_earlier_output(tmp_path):
+def test_solve_replaces_its_own_earlier_output(run_cli, tmp_path):
     out = tmp_path / "design"
     for _ in range(2):
-        proc = run("solve", "--preset", "seed-1dof", "--set", "task.intervals=30", "--hip", "10",
-                   "--no-figures", "--out", str(out))
-        assert proc.returncode == 0, proc.stderr
+        status, _, stderr = run_cli("solve", "--preset", "seed-1dof", "--set", "task.intervals=30",
+                                    "--hip", "10", "--no-figures", "--out", str(out))
+        assert status == 0, stderr
     assert [p.name for p in out.iterdir()] == ["solution.json"]
 
 
-def test_presets_lists_all():
-    proc = run("presets")
-    assert proc.returncode == 0
+def test_presets_lists_all(run_cli):
+    status, stdout, _ = run_cli("presets")
+    assert status == 0
     for name in ("seed-1dof", "seed-2dof", "mini-cheetah-1dof", "mini-cheetah-2dof"):
-        assert name in proc.stdout
+        assert name in stdout
 
 
+@pytest.mark.process
 def test_solve_writes_solution(tmp_path):
     out = tmp_path / "design"
-    proc = run("solve", "--preset", "seed-1dof", "--hip", "10.5", "--out", str(out))
+    proc = actuopt_cli("solve", "--preset", "seed-1dof", "--hip", "10.5", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     record = json.loads((out / "solution.json").read_text())
     assert record["success"] is True
@@ -138,11 +125,12 @@ def test_solve_writes_solution(tmp_path):
         assert (out / "figures" / figure).stat().st_size > 1000
 
 
+@pytest.mark.process
 def test_sweep_writes_table_and_summary(tmp_path):
     out = tmp_path / "sweep"
     config = tmp_path / "leg.toml"
     config.write_text('[task]\nintervals = 60\n')
-    proc = run("sweep", "--preset", "seed-1dof", "--config", str(config), "--set",
+    proc = actuopt_cli("sweep", "--preset", "seed-1dof", "--config", str(config), "--set",
                "task.stance_time=0.5", "--hip", "8:12:2", "--out", str(out), "--quiet")
     assert proc.returncode == 0, proc.stderr
     table = pd.read_csv(out / "results.csv")

@@ -1,4 +1,5 @@
-"""The sweep engine: store and resume, back ends, failures and timeouts, progress."""
+"""The sweep engine: store and resume, back ends, failures and timeouts, progress (the
+Dask back end: test_dask.py)."""
 
 import contextlib
 import fcntl
@@ -7,16 +8,12 @@ import math
 import os
 import pty
 import signal
-import socket
 import sqlite3
 import struct
 import subprocess
-import sys
 import termios
 import threading
 import time
-from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -27,48 +24,24 @@ from actuopt.config import load_config
 from actuopt.errors import ActuoptError
 from actuopt.execution import LocalBackend
 from actuopt.guard import DesignTimeout, deadline
-from actuopt.progress import SweepMonitor
-from actuopt.solve import DesignSolver
+from actuopt.problem import JumpProblem
+from actuopt.progress import SweepMonitor, SweepObserver
 from actuopt.store import STORE_NAME, SweepStore
 from actuopt.study import run_default_study
 from actuopt.sweep import run_sweep
-
-ACTUOPT = [sys.executable, "-m", "actuopt.cli"]
-BIN = Path(sys.executable).parent
-# A coarse mesh: a design solves in a fraction of a second.
-FAST = ["sweep", "--preset", "seed-1dof", "--set", "task.intervals=20"]
-FAST_CONFIG = load_config("seed-1dof", overrides=["task.intervals=20"])
-
-
-def actuopt(*args, **kwargs):
-    return subprocess.run(ACTUOPT + list(args), capture_output=True, text=True,
-                          env={**os.environ, "MPLBACKEND": "Agg"}, **kwargs)
-
-
-def table_without_times(folder: Path) -> pd.DataFrame:
-    return pd.read_csv(folder / "results.csv").drop(columns=["solve_time_s"])
-
-
-def stored_count(folder: Path) -> int:
-    try:
-        with sqlite3.connect(f"file:{folder / STORE_NAME}?mode=ro", uri=True) as db:
-            return db.execute("SELECT COUNT(*) FROM designs").fetchone()[0]
-    except sqlite3.OperationalError:  # not created yet
-        return 0
-
-
-def log_events(path: Path) -> list[dict]:
-    return [json.loads(line) for line in path.read_text().splitlines()]
+from helpers import (ACTUOPT, TINY_SEED_1DOF, TINY_SWEEP, actuopt_cli, assert_one_line_exit_2,
+                     cli_env, free_port, log_events, stored_count, table_without_times)
 
 
 # ---------------------------------------------------------------- store and resume
 
+@pytest.mark.process
 def test_sigkill_mid_run_resumes_to_the_uninterrupted_table(tmp_path):
     grid = ["--hip", "2:17.5:0.5", "--workers", "2", "--no-figures", "--quiet"]  # 32 designs
     killed, whole = tmp_path / "killed", tmp_path / "whole"
-    proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(killed)],
+    proc = subprocess.Popen(ACTUOPT + TINY_SWEEP + grid + ["--out", str(killed)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+                            start_new_session=True, env=cli_env())
     deadline = time.monotonic() + 60
     while stored_count(killed) == 0 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -84,12 +57,12 @@ def test_sigkill_mid_run_resumes_to_the_uninterrupted_table(tmp_path):
     assert not (killed / "results.csv").exists()
 
     log = tmp_path / "resume.jsonl"
-    resumed = actuopt(*FAST, *grid, "--out", str(killed), "--log", str(log))
+    resumed = actuopt_cli(*TINY_SWEEP, *grid, "--out", str(killed), "--log", str(log))
     assert resumed.returncode == 0, resumed.stderr
     events = log_events(log)
     assert events[0]["event"] == "resume" and events[0]["stored"] == partial
     assert sum(e["event"] == "design" for e in events) == 32 - partial  # none solved twice
-    assert actuopt(*FAST, *grid, "--out", str(whole)).returncode == 0
+    assert actuopt_cli(*TINY_SWEEP, *grid, "--out", str(whole)).returncode == 0
 
     table = table_without_times(killed)
     assert len(table) == 32 and table["hip_ratio"].is_unique
@@ -97,20 +70,21 @@ def test_sigkill_mid_run_resumes_to_the_uninterrupted_table(tmp_path):
     pd.testing.assert_frame_equal(table, table_without_times(whole))
 
 
+@pytest.mark.process
 def test_other_configuration_is_refused_unless_forced(tmp_path):
     out = tmp_path / "sweep"
     args = ["--hip", "8:9:1", "--no-figures", "--out", str(out), "--workers", "1"]
-    assert actuopt(*FAST, *args).returncode == 0
+    assert actuopt_cli(*TINY_SWEEP, *args).returncode == 0
     before = (out / "results.csv").read_text()
 
-    other = actuopt(*FAST, "--set", "leg.body_mass=0.5", *args)
+    other = actuopt_cli(*TINY_SWEEP, "--set", "leg.body_mass=0.5", *args)
     assert other.returncode == 2
     assert other.stderr.strip().splitlines() == [
         f"actuopt: error: {out} holds a sweep of a different configuration "
-        f"(fingerprint {FAST_CONFIG.fingerprint()}); use --force to start afresh"]
+        f"(fingerprint {TINY_SEED_1DOF.fingerprint()}); use --force to start afresh"]
     assert (out / "results.csv").read_text() == before
 
-    forced = actuopt(*FAST, "--set", "leg.body_mass=0.5", *args, "--force")
+    forced = actuopt_cli(*TINY_SWEEP, "--set", "leg.body_mass=0.5", *args, "--force")
     assert forced.returncode == 0, forced.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["config"]["leg"]["body_mass"] == 0.5
@@ -130,33 +104,34 @@ def test_the_lattice_stride_counts_in_the_fingerprint_only_for_a_lattice():
 def test_a_damaged_store_is_refused_unless_forced(tmp_path):
     (tmp_path / STORE_NAME).write_bytes(b"not a database" * 100)
     with pytest.raises(ActuoptError, match="is not a sweep store .*use --force"):
-        SweepStore.open_for(tmp_path, FAST_CONFIG)
-    store = SweepStore.open_for(tmp_path, FAST_CONFIG, force=True)
-    assert store.count() == 0 and store.meta()["fingerprint"] == FAST_CONFIG.fingerprint()
+        SweepStore.open_for(tmp_path, TINY_SEED_1DOF)
+    store = SweepStore.open_for(tmp_path, TINY_SEED_1DOF, force=True)
+    assert store.count() == 0 and store.meta()["fingerprint"] == TINY_SEED_1DOF.fingerprint()
     store.close()
 
 
+@pytest.mark.process
 def test_a_folder_that_is_not_a_sweep_is_refused(tmp_path):
     (tmp_path / "notes.txt").write_text("mine")
-    proc = actuopt(*FAST, "--hip", "8", "--out", str(tmp_path))
+    proc = actuopt_cli(*TINY_SWEEP, "--hip", "8", "--out", str(tmp_path))
     assert proc.returncode == 2
     assert "holds no sweep store; use --force" in proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
 
 def test_a_larger_grid_extends_the_store(tmp_path):
-    store = SweepStore.open_for(tmp_path, FAST_CONFIG)
-    first = run_sweep(FAST_CONFIG, [8.0, 9.0], workers=1, store=store)
+    store = SweepStore.open_for(tmp_path, TINY_SEED_1DOF)
+    first = run_sweep(TINY_SEED_1DOF, [8.0, 9.0], workers=1, store=store)
     calls = []
-    original = DesignSolver.assess
+    original = JumpProblem.assess
 
     def counted(self, hip, knee, runs, **options):
         calls.append(hip)
         return original(self, hip, knee, runs, **options)
 
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(DesignSolver, "assess", counted)
-        second = run_sweep(FAST_CONFIG, [8.0, 9.0, 10.0], workers=1, store=store)
+        patch.setattr(JumpProblem, "assess", counted)
+        second = run_sweep(TINY_SEED_1DOF, [8.0, 9.0, 10.0], workers=1, store=store)
     assert store.count() == 3
     store.close()
     # The batch is solved again for continuation, but the stored designs keep their rows.
@@ -173,7 +148,7 @@ def test_default_study_resumes_its_sweeps(tmp_path):
     for _ in range(2):
         monitor = SweepMonitor(bar=False, log=log)
         run_default_study(tmp_path / "run", figures=False, studies=studies, workers=1,
-                          monitor=monitor)
+                          observer=monitor)
         monitor.close()
     events = [(e["event"], e.get("sweep")) for e in log_events(log)]
     assert events == [("start", "tiny"), ("design", None), ("design", None),
@@ -184,16 +159,14 @@ def test_default_study_resumes_its_sweeps(tmp_path):
 
 # ---------------------------------------------------------------- back ends
 
+@pytest.mark.process
 def test_killed_worker_process_is_retried(tmp_path):
     hips = np.arange(4.0, 14.0, 0.5)  # 20 designs, 3 batches
     retries = []
 
-    class KillOnce:
+    class KillOnce(SweepObserver):
         """Kills a busy pool worker when the first design reports; records retries."""
         killed = False
-
-        def started(self, **_):
-            pass
 
         def design(self, batch, success):
             if not self.killed:
@@ -205,147 +178,36 @@ def test_killed_worker_process_is_retried(tmp_path):
         def retry(self, batch, reason):
             retries.append((batch, reason))
 
-        def batch(self, *_):
-            pass
-
-        def finished(self, *_):
-            pass
-
-    store = SweepStore.open_for(tmp_path, FAST_CONFIG)
-    sweep = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2), store=store,
-                      monitor=KillOnce())
+    store = SweepStore.open_for(tmp_path, TINY_SEED_1DOF)
+    sweep = run_sweep(TINY_SEED_1DOF, hips, backend=LocalBackend(2), store=store,
+                      observer=KillOnce())
     assert retries and all(reason == "worker process died" for _, reason in retries)
     assert store.count() == len(hips)
     store.close()
-    alone = run_sweep(FAST_CONFIG, hips, workers=1)
+    alone = run_sweep(TINY_SEED_1DOF, hips, workers=1)
     assert sweep.table["success"].all()
     assert list(sweep.table["height_m"]) == list(alone.table["height_m"])
 
 
+@pytest.mark.process
 def test_a_batch_that_kills_its_worker_fails_alone(tmp_path, monkeypatch):
     hips = np.arange(4.0, 14.0, 0.5)  # 20 designs: rows 0-7, 8-15, 16-19
-    assess = DesignSolver.assess
+    assess = JumpProblem.assess
 
     def crash_at_9_5(self, hip, knee, runs, **options):
         if hip == 9.5:  # in rows 8-15; the forked workers inherit the patch
             os._exit(3)
         return assess(self, hip, knee, runs, **options)
 
-    monkeypatch.setattr(DesignSolver, "assess", crash_at_9_5)
-    store = SweepStore.open_for(tmp_path, FAST_CONFIG)
-    table = run_sweep(FAST_CONFIG, hips, backend=LocalBackend(2, retries=1), store=store).table
+    monkeypatch.setattr(JumpProblem, "assess", crash_at_9_5)
+    store = SweepStore.open_for(tmp_path, TINY_SEED_1DOF)
+    table = run_sweep(TINY_SEED_1DOF, hips, backend=LocalBackend(2, retries=1), store=store).table
     crashed = table["hip_ratio"].between(8.0, 11.5)
     assert (table[crashed]["status"] == "failed: worker process died (2 attempts)").all()
     assert table[~crashed]["success"].all(), "the batches beside it should not be charged"
     # Lost to its worker, not failed by its own solve: not stored, tried again on resume.
     assert store.count() == len(hips) - crashed.sum()
     store.close()
-
-
-def _free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-@pytest.fixture(scope="module")
-def dask_cluster(tmp_path_factory):
-    """A Dask scheduler and two single-threaded workers, separate processes on loopback."""
-    from distributed import Client
-
-    address = f"tcp://127.0.0.1:{_free_port()}"
-    logs = tmp_path_factory.mktemp("dask")
-    commands = [[BIN / "dask", "scheduler", "--host", "127.0.0.1", "--port",
-                 address.rsplit(":", 1)[1], "--no-dashboard"]]
-    commands += [[BIN / "dask", "worker", address, "--nworkers", "1", "--nthreads", "1",
-                  "--host", "127.0.0.1", "--no-dashboard"]] * 2
-    procs = [subprocess.Popen(cmd, stdout=subprocess.DEVNULL,
-                              stderr=open(logs / f"{i}.log", "w"), start_new_session=True)
-             for i, cmd in enumerate(commands)]
-    try:
-        with Client(address, timeout=30) as client:
-            client.wait_for_workers(2, timeout=60)
-        yield SimpleNamespace(address=address, nannies=[proc.pid for proc in procs[1:]])
-    finally:
-        for proc in reversed(procs):
-            os.killpg(proc.pid, signal.SIGTERM)
-        for proc in procs:
-            try:
-                proc.wait(15)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-
-
-def test_dask_cluster_gives_the_local_table(tmp_path, dask_cluster):
-    grid = ["--hip", "4:13:1", "--no-figures", "--quiet"]
-    log = tmp_path / "dask.jsonl"
-    on_dask = actuopt(*FAST, *grid, "--out", str(tmp_path / "dask"), "--scheduler",
-                      dask_cluster.address, "--log", str(log))
-    assert on_dask.returncode == 0, on_dask.stderr
-    local = actuopt(*FAST, *grid, "--out", str(tmp_path / "local"), "--workers", "2")
-    assert local.returncode == 0, local.stderr
-    # The same batches on the same solver: the same numbers, exactly.
-    pd.testing.assert_frame_equal(table_without_times(tmp_path / "dask"),
-                                  table_without_times(tmp_path / "local"))
-    events = log_events(log)
-    assert events[0]["backend"] == f"dask scheduler {dask_cluster.address}"
-    workers = {e["worker"] for e in events if e["event"] == "design"}
-    assert len(workers) == 2, "both Dask workers should have run a batch"
-
-
-def test_dask_timeout_stops_running_solves(tmp_path, dask_cluster):
-    log = tmp_path / "dask.jsonl"
-    proc = actuopt("sweep", "--preset", "mini-cheetah-1dof", "--hip", "8:11:1", "--timeout",
-                   "0.05", "--no-figures", "--out", str(tmp_path / "out"), "--scheduler",
-                   dask_cluster.address, "--log", str(log))
-    assert proc.returncode == 0, proc.stderr
-    designs = [e for e in log_events(log) if e["event"] == "design"]
-    assert [e["status"] for e in designs] == ["failed: timeout after 0.05s"] * 4
-    # An uninterrupted design of this preset takes about a second.
-    assert min(e["solve_time_s"] for e in designs) < 0.3
-
-
-def test_dask_batch_process_killed_mid_task_is_retried(tmp_path, dask_cluster):
-    grid = ["--hip", "2:17.5:0.5", "--no-figures", "--quiet"]  # 32 designs, 4 batches
-    out, log = tmp_path / "dask", tmp_path / "dask.jsonl"
-    proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(out), "--scheduler",
-                                                     dask_cluster.address, "--log", str(log)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while stored_count(out) == 0 and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    batch_processes = [p for nanny in dask_cluster.nannies
-                       for p in psutil.Process(nanny).children(recursive=True)
-                       if "_serve_batches" in " ".join(p.cmdline())]
-    batch_processes[0].kill()
-    _, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == 0, stderr
-    retries = [e for e in log_events(log) if e["event"] == "retry"]
-    assert len(retries) == 1 and "batch process died" in retries[0]["reason"]
-    assert stored_count(out) == 32
-    assert not pd.read_csv(out / "results.csv")["status"].str.startswith("failed").any()
-
-
-def test_dask_worker_killed_mid_task_the_sweep_completes(tmp_path, dask_cluster):
-    grid = ["--hip", "2:17.5:0.5", "--no-figures", "--quiet"]  # 32 designs, 4 batches
-    out = tmp_path / "dask"
-    proc = subprocess.Popen(ACTUOPT + FAST + grid + ["--out", str(out), "--scheduler",
-                                                     dask_cluster.address],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while stored_count(out) == 0 and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    # Both workers are busy with the next batches: kill one's worker process (its
-    # nanny starts a new one).
-    victim = psutil.Process(dask_cluster.nannies[0]).children()[0]
-    victim.kill()
-    _, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == 0, stderr
-    assert stored_count(out) == 32
-    local = actuopt(*FAST, *grid, "--out", str(tmp_path / "local"), "--workers", "1")
-    assert local.returncode == 0, local.stderr
-    pd.testing.assert_frame_equal(table_without_times(out),
-                                  table_without_times(tmp_path / "local"))
 
 
 @pytest.mark.parametrize("args, message", [
@@ -355,15 +217,14 @@ def test_dask_worker_killed_mid_task_the_sweep_completes(tmp_path, dask_cluster)
     (["--workers", "0"], "Invalid value for '--workers'"),
     (["--log", "/nonexistent/dir/log.jsonl"], "cannot open the log file"),
 ])
-def test_bad_engine_options_are_one_line_and_exit_2(tmp_path, args, message):
+def test_bad_engine_options_are_one_line_and_exit_2(run_cli, tmp_path, args, message):
     out = tmp_path / "out"
-    proc = actuopt(*FAST, "--hip", "8", "--out", str(out), *args)
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], proc.stderr
+    status, _, stderr = run_cli(*TINY_SWEEP, "--hip", "8", "--out", str(out), *args)
+    assert_one_line_exit_2(status, stderr, message)
     assert not out.exists()
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("address, message", [
     ("tcp://127.0.0.1:{port}", "cannot reach the Dask scheduler at"),
     ("nonsense://nowhere", "malformed Dask scheduler address"),
@@ -371,32 +232,30 @@ def test_bad_engine_options_are_one_line_and_exit_2(tmp_path, args, message):
 ])
 def test_bad_scheduler_is_one_line_and_exit_2(tmp_path, address, message):
     out = tmp_path / "out"
-    proc = actuopt(*FAST, "--hip", "8", "--out", str(out), "--scheduler",
-                   address.format(port=_free_port()))
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], proc.stderr
+    proc = actuopt_cli(*TINY_SWEEP, "--hip", "8", "--out", str(out), "--scheduler",
+                       address.format(port=free_port()))
+    assert_one_line_exit_2(proc.returncode, proc.stderr, message)
     assert not out.exists()
 
 
 # ---------------------------------------------------------------- failures
 
 def test_raising_hanging_and_non_finite_designs_fail_with_their_reason(monkeypatch):
-    assess = DesignSolver.assess
+    assess = JumpProblem.assess
 
     def broken_assess(self, hip, knee, runs, **options):
         if hip == 6.0:
             raise RuntimeError("injected failure\nsecond line")
         if hip == 8.0:
             time.sleep(30)
-        result, raw = assess(self, hip, knee, runs, **options)
+        result = assess(self, hip, knee, runs, **options)
         if hip == 10.0:
-            result["height_m"] = math.inf
-        return result, raw
+            result.height_m = math.inf
+        return result
 
-    monkeypatch.setattr(DesignSolver, "assess", broken_assess)
+    monkeypatch.setattr(JumpProblem, "assess", broken_assess)
     started = time.monotonic()
-    table = run_sweep(FAST_CONFIG, [4.0, 6.0, 8.0, 10.0, 12.0], workers=1, timeout=1.0).table
+    table = run_sweep(TINY_SEED_1DOF, [4.0, 6.0, 8.0, 10.0, 12.0], workers=1, timeout=1.0).table
     assert time.monotonic() - started < 20, "the hanging design should be cut short"
     status = dict(zip(table["hip_ratio"], table["status"]))
     assert status[6.0] == "failed: RuntimeError: injected failure"
@@ -436,6 +295,7 @@ def test_deadline_in_a_thread_fails_an_overrunning_body_when_it_ends():
     assert outcome == ["timeout after 0.05s"]
 
 
+@pytest.mark.slow  # two solves of seconds each, by design
 def test_timeout_stops_a_running_ipopt_solve():
     # A 2DoF design on a fine mesh from two cold starts: seconds of Ipopt, against the
     # sweep's own overhead of a few tens of milliseconds.
@@ -455,10 +315,11 @@ def test_timeout_stops_a_running_ipopt_solve():
 
 # ---------------------------------------------------------------- progress and log
 
+@pytest.mark.process
 def test_log_is_json_lines_and_no_bar_without_a_terminal(tmp_path):
     log = tmp_path / "events.jsonl"
-    proc = actuopt(*FAST, "--hip", "8:9:1", "--out", str(tmp_path / "out"), "--no-figures",
-                   "--workers", "1", "--log", str(log))
+    proc = actuopt_cli(*TINY_SWEEP, "--hip", "8:9:1", "--out", tmp_path / "out", "--no-figures",
+                       "--workers", "1", "--log", log)
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
     events = log_events(log)
@@ -473,7 +334,7 @@ def _stderr_on_a_terminal(*args) -> str:
     parent, child = pty.openpty()
     fcntl.ioctl(child, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))
     proc = subprocess.Popen(ACTUOPT + list(args), stdout=subprocess.DEVNULL, stderr=child,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
+                            env=cli_env())
     os.close(child)
     chunks = []
     while True:
@@ -489,8 +350,9 @@ def _stderr_on_a_terminal(*args) -> str:
     return b"".join(chunks).decode(errors="replace")
 
 
+@pytest.mark.process
 def test_progress_bar_on_a_terminal_unless_quiet(tmp_path):
-    args = [*FAST, "--hip", "8:9:1", "--no-figures", "--workers", "1"]
+    args = [*TINY_SWEEP, "--hip", "8:9:1", "--no-figures", "--workers", "1"]
     shown = _stderr_on_a_terminal(*args, "--out", str(tmp_path / "a"))
     assert "2/2" in shown and "design/s" in shown and "failed=0" in shown
     assert _stderr_on_a_terminal(*args, "--out", str(tmp_path / "b"), "--quiet") == ""

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import ast
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +12,7 @@ from pathlib import Path
 import pytest
 
 import actuopt
+from helpers import cli_env
 
 PACKAGE_DIR = Path(actuopt.__file__).resolve().parent
 MAX_FILE_LINES = 400
@@ -191,13 +191,11 @@ print(json.dumps(sorted({{m.split(".")[0] for m in sys.modules}} & set({heavy!r}
 """
 
 
+@pytest.mark.process
 @pytest.mark.parametrize("args", [["presets"], ["--help"]])
 def test_quick_commands_load_no_numerical_library(args):
-    source = str(PACKAGE_DIR.parent)
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-        [source, *filter(None, [os.environ.get("PYTHONPATH")])])}
     proc = subprocess.run([sys.executable, "-c", _PROBE.format(args=args, heavy=HEAVY)],
-                          capture_output=True, text=True, env=env, timeout=120)
+                          capture_output=True, text=True, env=cli_env(), timeout=120)
     assert proc.returncode == 0, proc.stderr
     *output, loaded = proc.stdout.strip().splitlines()
     assert output, "the command printed nothing"

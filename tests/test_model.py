@@ -152,7 +152,7 @@ def test_compact_dynamics_equal_casadi_differentiation_of_the_energy(preset, dof
 def test_compact_dynamics_keep_the_hessian_short():
     """The reason for the compact form: the seed 1DoF program's Lagrangian Hessian is a
     few hundred operations per node (CasADi's own derivation gave 2400)."""
-    from actuopt.solve import transcription_for
+    from actuopt.problem import transcription_for
 
     tr = transcription_for(load_config("seed-1dof"))
     operations = tr._warm.get_function("nlp_hess_l").n_instructions()

@@ -4,7 +4,8 @@ import pytest
 
 from actuopt.config import load_config
 from actuopt.simulate import bang_bang_jump
-from actuopt.solve import DesignSolver, solve
+from actuopt.problem import JumpProblem, solve
+from actuopt.result import Flag
 from actuopt.task import JumpTask
 
 CONFIG = load_config("mini-cheetah-1dof", overrides=["task.countermovement=false"])
@@ -13,18 +14,18 @@ ALL = [float(g) for g in range(2, 41, 2)]
 
 
 def _check(gear):
-    result, _ = DesignSolver(CONFIG).solve(gear)
+    result = JumpProblem(CONFIG).solve(gear)
     oracle = bang_bang_jump(JumpTask(CONFIG), gear)
     assert result.success
     assert result.height_m == pytest.approx(oracle["height"], rel=0.005)
-    assert result.resim_error < 0.01
+    assert result.check.resim_error < 0.01
     return result, oracle
 
 
 @pytest.mark.parametrize("gear", FAST)
 def test_optimizer_matches_bang_bang(gear):
     result, oracle = _check(gear)
-    assert "bang_bang" in result.flags
+    assert Flag.BANG_BANG in result.flags
 
 
 @pytest.mark.slow

@@ -5,7 +5,6 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +20,7 @@ from actuopt.report.study import (RUN_MANIFEST, comparison_sentences, read_run_c
                                   study_page_data, write_run_manifest)
 from actuopt.study import write_sweep
 from actuopt.sweep import run_sweep
+from helpers import assert_one_line_exit_2
 
 REPORT_BUDGET_BYTES = 20_000_000
 
@@ -66,10 +66,10 @@ def test_series_file_holds_every_design_within_quantization(sweep_2d):
     assert series.solved.sum() == result.table["success"].sum()
     best = result.best
     index = next(i for i, (h, k) in enumerate(zip(series.hip_ratio, series.knee_ratio))
-                 if (h, k) == (best["hip_ratio"], best["knee_ratio"]))
+                 if (h, k) == (best.hip_ratio, best.knee_ratio))
     values = series.values(index)
-    assert values["t"][-1] == pytest.approx(best["stance_time_s"], rel=1e-4)
-    torque = np.asarray(best["torque"])
+    assert values["t"][-1] == pytest.approx(best.stance_time_s, rel=1e-4)
+    torque = np.asarray(best.trajectory.torque)
     assert np.abs(values["torque_hip"]).max() == pytest.approx(np.abs(torque[0]).max(), rel=1e-3)
     # The foot stays on the ground under the hip's rail geometry: hip above the foot.
     assert (values["hip_y"] > 0).all()
@@ -85,6 +85,21 @@ def test_answer_names_the_best_design_and_how_far_the_next_are(sweep_1d):
     loss = 100 * (second["height_m"] / best["height_m"] - 1)
     assert f"{second['hip_ratio']:g} {second['height_m']:.3f} m ({loss:+.2f}%)" in text
     assert "no design passed the 1% re-simulation check" in text  # the seed's Euler step
+
+
+@pytest.mark.parametrize("which, figures", [
+    ("sweep_1d", ["height_vs_ratio.png"]),
+    ("sweep_2d", ["height_contour.png", "height_surface.png"]),
+])
+def test_sweep_figures_of_a_curve_and_of_a_map(request, tmp_path, which, figures):
+    """The sweep's PNG figures (the flagged and unchecked designs marked), and its best
+    design's (the animation is left out here: the CLI tests make one)."""
+    from actuopt.plots import sweep_figures
+
+    _, result = request.getfixturevalue(which)
+    sweep_figures(result, tmp_path, animate=False)
+    for name in figures + ["torque_speed.png", "time_series.png"]:
+        assert (tmp_path / name).stat().st_size > 1000, name
 
 
 def test_copper_loss_from_electrical_data_or_from_the_line():
@@ -149,15 +164,10 @@ def test_report_of_a_100x100_grid_stays_under_20_mb(sweep_2d, tmp_path):
     assert size < REPORT_BUDGET_BYTES, f"{size / 1e6:.1f} MB"
 
 
-def _run(*args):
-    return subprocess.run([sys.executable, "-m", "actuopt.cli", *args], capture_output=True,
-                          text=True, env={**os.environ, "MPLBACKEND": "Agg"})
-
-
-def test_report_of_a_folder_without_results_is_one_line_exit_2(tmp_path):
-    proc = _run("report", str(tmp_path))
-    assert proc.returncode == 2
-    assert proc.stderr.strip().splitlines() == [
+def test_report_of_a_folder_without_results_is_one_line_exit_2(run_cli, tmp_path):
+    status, _, stderr = run_cli("report", str(tmp_path))
+    assert_one_line_exit_2(status, stderr, "not a sweep folder")
+    assert stderr.strip().splitlines() == [
         f"actuopt: error: not a sweep folder: {tmp_path} (no results.csv)"]
     assert not (tmp_path / "report.html").exists()
 
@@ -197,10 +207,10 @@ def test_run_folder_compares_seed_and_physical_in_words(run_folder):
     assert [s["name"] for s in data["studies"]] == ["mini-cheetah-1dof", "seed-1dof"]
 
 
-def test_report_command_on_a_run_folder_writes_every_page(run_folder):
-    proc = _run("report", str(run_folder))
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.strip() == f"wrote {run_folder / 'report.html'}"
+def test_report_command_on_a_run_folder_writes_every_page(run_cli, run_folder):
+    status, stdout, stderr = run_cli("report", str(run_folder))
+    assert status == 0, stderr
+    assert stdout.strip() == f"wrote {run_folder / 'report.html'}"
     for page in ("report.html", "seed-1dof/report.html", "mini-cheetah-1dof/report.html"):
         assert (run_folder / page).stat().st_size > 1_000_000
     data = json.loads(re.search(r'id="report-data">(.*?)</script>',
@@ -294,13 +304,14 @@ def _check_plots_and_animation(page: Page, expected_plots: set[str]):
     assert label.startswith(f"t = {cursor:.3f} s"), (label, cursor)
 
 
+@pytest.mark.browser
 def test_2d_report_in_chromium(browser, sweep_2d):
     folder, result = sweep_2d
     page = Page(browser, folder / "report.html")
     best = result.best_checked
-    assert page.torque_speed_title() == f"hip, gear {best['hip_ratio']:g}"
+    assert page.torque_speed_title() == f"hip, gear {best.hip_ratio:g}"
     before = (page.page.inner_text("#detail-title"), page.path_speeds())
-    other = (6.0, 12.0) if (best["hip_ratio"], best["knee_ratio"]) != (6.0, 12.0) else (12.0, 6.0)
+    other = (6.0, 12.0) if (best.hip_ratio, best.knee_ratio) != (6.0, 12.0) else (12.0, 6.0)
     page.click_design("overview-contour", *other)
     page.page.wait_for_function(
         "t => document.getElementById('detail-title').textContent !== t", arg=before[0])
@@ -314,10 +325,11 @@ def test_2d_report_in_chromium(browser, sweep_2d):
     assert page.errors == []
 
 
+@pytest.mark.browser
 def test_1d_report_in_chromium(browser, sweep_1d):
     folder, result = sweep_1d
     page = Page(browser, folder / "report.html")
-    assert page.torque_speed_title() == f"hip, gear {result.best['hip_ratio']:g}"
+    assert page.torque_speed_title() == f"hip, gear {result.best.hip_ratio:g}"
     eight = result.table.set_index("hip_ratio").loc[8.0, "height_m"]
     page.click_design("overview-curve", 8.0, eight)
     page.page.wait_for_function(
@@ -328,6 +340,7 @@ def test_1d_report_in_chromium(browser, sweep_1d):
     assert page.errors == []
 
 
+@pytest.mark.browser
 def test_run_report_in_chromium(browser, run_folder):
     write_report(run_folder)
     page = Page(browser, run_folder / "report.html")

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from actuopt.solve import DesignSolver, solve
 from actuopt.config import load_config
+from actuopt.problem import JumpProblem, solve
 from actuopt.sweep import parse_range, run_sweep
 
 
@@ -22,8 +22,8 @@ def test_seed_heights(preset, overrides, ratios, height):
     assert max(result.start_heights.values()) - min(result.start_heights.values()) < 1e-4
     # The paper's backward Euler at its step is inaccurate: re-simulation says so, open
     # loop and held on the plan by feedback alike.
-    assert result.resim_error > 0.05
-    assert result.check_error > 0.05
+    assert result.check.resim_error > 0.05
+    assert result.check.check_error > 0.05
 
 
 @pytest.mark.slow
@@ -56,11 +56,11 @@ def test_seed_1dof_drop_is_a_local_optimum_then_the_discretization():
     seed = load_config("seed-1dof")
     heights = run_sweep(seed, parse_range("30.5:32:0.5")).table.set_index("hip_ratio")["height_m"]
     assert heights[31.5] > 0.85 * heights[31.0]
-    solver = DesignSolver(seed)
-    p = solver.task.parameters(31.5)
-    (zero,) = solver.attempts(31.5, kinds=("zero",))
+    problem = JumpProblem(seed)
+    p = problem.task.parameters(31.5)
+    (zero,) = problem.attempts(31.5, kinds=("zero",))
     assert zero.success
-    assert solver.task.height(zero.states[:, -1], p) < 0.6 * heights[31.0]
+    assert problem.task.height(zero.states[:, -1], p) < 0.6 * heights[31.0]
     accurate = load_config("seed-1dof", overrides=[
         'task.transcription="hermite_simpson"', "task.intervals=100"])
     fine = run_sweep(accurate, parse_range("30.5:32:0.5")).table.set_index("hip_ratio")

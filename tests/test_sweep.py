@@ -1,17 +1,21 @@
 """Sweeps: ranges, continuation, refinement and the checked answer."""
 
-import json
 import math
 
 import numpy as np
 import pytest
 
-import actuopt
+import actuopt.sweep.edges
 from actuopt.config import load_config
 from actuopt.errors import ConfigError
+from actuopt.execution import LocalBackend, TaskDone
+from actuopt.problem import JumpProblem, start_spread
 from actuopt.progress import SweepMonitor
-from actuopt.solve import DesignSolver, start_spread
+from actuopt.result import Flag, StartOutcome
 from actuopt.sweep import parse_range, refinement_config, run_sweep
+from actuopt.sweep.block import descends_from
+from actuopt.sweep.strategies import Attempt
+from helpers import TINY_SEED_1DOF, log_events
 
 
 @pytest.mark.parametrize("text, values", [
@@ -59,14 +63,14 @@ def test_checked_height_is_the_height_that_passed_its_check():
             else:
                 assert math.isnan(row["checked_height_m"])
     best = sweep.best_checked
-    assert best is None or best["checked_height_m"] == table["checked_height_m"].max()
+    assert best is None or best.diagnosis.checked_height_m == table["checked_height_m"].max()
 
 
 @pytest.mark.parametrize("batch_designs", [2, 1])
 def test_parallel_batches_equal_one_process(batch_designs):
     # The batch split depends on the grid only: any number of workers, the same numbers.
     # With one design a batch, the inner designs lie on two edges, stitched in parallel.
-    config = load_config("seed-1dof", overrides=["task.intervals=20"])
+    config = TINY_SEED_1DOF
     hips = [6.0, 8.0, 10.0, 12.0]
     one = run_sweep(config, hips, workers=1, batch_designs=batch_designs).table
     two = run_sweep(config, hips, workers=2, batch_designs=batch_designs).table
@@ -75,18 +79,20 @@ def test_parallel_batches_equal_one_process(batch_designs):
 
 
 def test_lattice_on_a_2dof_grid_is_the_grids_and_needs_no_particular_worker_count(monkeypatch):
+    # A coarse mesh (10 intervals): what is checked is where the starts are made.
     config = load_config("mini-cheetah-2dof", overrides=[
-        "task.intervals=16", 'solver.refine="none"', 'solver.multistart="lattice"'])
+        "task.intervals=10", 'solver.refine="none"', 'solver.multistart="lattice"'])
     grid = [6.0, 8.0, 10.0]
     cold = []
-    attempts = DesignSolver.attempts
+    attempts = JumpProblem.attempts
 
     def recorded(self, hip, knee=None, warm=(), kinds=None):
         cold.append((float(hip), float(knee)))
         return attempts(self, hip, knee, warm, kinds)
 
-    monkeypatch.setattr(DesignSolver, "attempts", recorded)
+    monkeypatch.setattr(JumpProblem, "attempts", recorded)
     one = run_sweep(config, grid, grid, workers=1, batch_designs=3).table  # a batch a row
+    assert one["success"].all()
     # The lattice (even hip row and knee column), and the first design of the odd row.
     assert {(6.0, 6.0), (6.0, 10.0), (10.0, 6.0), (10.0, 10.0), (8.0, 6.0)} <= set(cold)
     two = run_sweep(config, grid, grid, workers=2, batch_designs=3).table
@@ -96,8 +102,6 @@ def test_lattice_on_a_2dof_grid_is_the_grids_and_needs_no_particular_worker_coun
 
 def test_lost_edge_tasks_leave_the_batches_results_and_are_reported(tmp_path, capsys):
     """An edge task lost with its worker adds no start; the sweep still completes."""
-    from actuopt.execution import LocalBackend, TaskDone
-
     class LosesEdges(LocalBackend):
         def run(self, func, tasks, on_design=None, on_retry=None):
             for task in tasks:
@@ -106,34 +110,33 @@ def test_lost_edge_tasks_leave_the_batches_results_and_are_reported(tmp_path, ca
                 else:
                     yield from super().run(func, [task], on_design, on_retry)
 
-    config = load_config("seed-1dof", overrides=["task.intervals=20"])
+    config = TINY_SEED_1DOF
     hips = [6.0, 8.0, 10.0, 12.0]
     log = tmp_path / "events.jsonl"
     monitor = SweepMonitor(bar=False, log=log)
     lossy = run_sweep(config, hips, backend=LosesEdges(1), batch_designs=2,
-                      monitor=monitor).table
+                      observer=monitor).table
     monitor.close()
     normal = run_sweep(config, hips, workers=1, batch_designs=2).table
     assert lossy["success"].all()
     # The edge designs (8 and 10) got one start more from across the edge, unless lost.
     assert list(normal["starts"] - lossy["starts"]) == [0, 1, 1, 0]
     # The loss is told, on stderr and in the log.
-    lost = [e for e in map(json.loads, log.read_text().splitlines()) if e["event"] == "lost"]
+    lost = [e for e in log_events(log) if e["event"] == "lost"]
     assert [e["task"] for e in lost] == ["edge 0 round 1"]
     assert "worker process died" in lost[0]["reason"]
     assert "edge 0 round 1 was lost" in capsys.readouterr().err
 
 
 def test_an_edge_start_that_converges_to_non_finite_states_improves_nothing(monkeypatch):
-    """Such a start is not usable (solve.usable): it neither replaces the design's
+    """Such a start is not usable (problem.usable): it neither replaces the design's
     solution nor counts as a solved start."""
-    from actuopt.sweep import _stitch_task
     from actuopt.transcription.base import Transcription
 
-    config = load_config("seed-1dof", overrides=["task.intervals=20"])
-    solver = DesignSolver(config)
-    _, source = solver.solve(8.0)
-    _, current = solver.solve(10.0)
+    config = TINY_SEED_1DOF
+    problem = JumpProblem(config)
+    source = problem.solve(8.0).solution
+    current = problem.solve(10.0).solution
     real_solve = Transcription.solve
 
     def converges_to_nan(self, parameters, guess):
@@ -143,9 +146,10 @@ def test_an_edge_start_that_converges_to_non_finite_states_improves_nothing(monk
         return raw
 
     monkeypatch.setattr(Transcription, "solve", converges_to_nan)
-    [start] = _stitch_task(config, [((1, 0), (0, 0), 10.0, None, source, current)])
+    [start] = actuopt.sweep.edges.stitch_task(
+        config, [((1, 0), (0, 0), 10.0, None, source, current)])
     assert start.improvement is None
-    assert start.outcome[1] is False and math.isnan(start.outcome[2])
+    assert start.outcome.usable is False and math.isnan(start.outcome.height)
 
 
 def test_continuation_counts_its_starts():
@@ -168,13 +172,13 @@ def test_continuation_counts_its_starts():
 def _cold_started(monkeypatch, config, hips, **options):
     """The sweep's table and the hip ratios where it solved its starts cold."""
     cold = []
-    attempts = DesignSolver.attempts
+    attempts = JumpProblem.attempts
 
     def recorded(self, hip, knee=None, warm=(), kinds=None):
         cold.append(float(hip))
         return attempts(self, hip, knee, warm, kinds)
 
-    monkeypatch.setattr(DesignSolver, "attempts", recorded)
+    monkeypatch.setattr(JumpProblem, "attempts", recorded)
     return run_sweep(config, hips, workers=1, **options).table, sorted(cold)
 
 
@@ -192,15 +196,15 @@ def test_lattice_solves_cold_at_its_grid_points_only(monkeypatch):
 
 
 def test_lattice_goes_on_solving_cold_next_to_a_multimodal_design(monkeypatch):
-    assess = DesignSolver.assess
+    assess = JumpProblem.assess
 
     def disagreeing_at_8(self, hip, knee, runs, **options):
-        result, raw = assess(self, hip, knee, runs, **options)
+        result = assess(self, hip, knee, runs, **options)
         if hip == 8.0:  # as if its starts had found two optima 50% apart
-            result["start_spread"] = 0.5
-        return result, raw
+            result.start_spread = 0.5
+        return result
 
-    monkeypatch.setattr(DesignSolver, "assess", disagreeing_at_8)
+    monkeypatch.setattr(JumpProblem, "assess", disagreeing_at_8)
     config = load_config("mini-cheetah-1dof", overrides=['solver.multistart="lattice"'])
     table, cold = _cold_started(monkeypatch, config, [6.0, 7.0, 8.0, 9.0, 10.0, 11.0])
     # 9 follows 8 (forward pass) and 7 precedes it (backward pass): both start cold; 11,
@@ -215,42 +219,37 @@ def test_an_edge_improvement_keeps_the_spread_of_every_start_made_at_its_design(
     result = run_sweep(load_config("mini-cheetah-1dof"), [14.0, 15.0, 16.0, 17.0, 18.0],
                        workers=1, batch_designs=2)
     for r in result.results.values():
-        assert r["start_spread"] == pytest.approx(start_spread(r["start_heights"], r["height_m"]))
-    at_18 = result.results[(18.0, None)]
-    assert at_18["best_start"] == "continuation"
-    assert min(at_18["start_heights"].values()) < 0.5 * at_18["height_m"]
-    assert "multimodal" in at_18["flags"].split(";")
-    assert at_18["starts"] == 3 and at_18["iterations"] > 0
+        assert r.start_spread == pytest.approx(start_spread(r.start_heights, r.height_m))
+    at_18 = result.result_at(18.0)
+    assert at_18.best_start == "continuation"
+    assert min(at_18.start_heights.values()) < 0.5 * at_18.height_m
+    assert Flag.MULTIMODAL in at_18.flags
+    assert "multimodal" in result.table.set_index("hip_ratio").loc[18.0, "flags"].split(";")
+    assert at_18.starts == 3 and at_18.iterations > 0
 
 
 def test_an_edge_start_that_improves_nothing_still_counts_among_the_starts(monkeypatch):
     """Its height enters the design's start heights, spread and flags, as a start made
     in the design's own block would."""
-    import importlib
-
-    sweep = importlib.import_module("actuopt.sweep")
-    real_task = sweep._stitch_task
+    real_task = actuopt.sweep.edges.stitch_task
 
     def lands_low(config, jobs, timeout=None, progress=None):
         # Every edge start reaches a poor basin (1 cm) and so improves nothing.
-        return [start._replace(outcome=("edge", True, 0.01), improvement=None)
+        return [start._replace(outcome=StartOutcome("edge", True, 0.01), improvement=None)
                 for start in real_task(config, jobs, timeout, progress)]
 
-    monkeypatch.setattr(sweep, "_stitch_task", lands_low)
-    config = load_config("seed-1dof", overrides=["task.intervals=20"])
-    results = run_sweep(config, [6.0, 8.0, 10.0, 12.0], workers=1, batch_designs=2).results
+    monkeypatch.setattr(actuopt.sweep.edges, "stitch_task", lands_low)
+    sweep = run_sweep(TINY_SEED_1DOF, [6.0, 8.0, 10.0, 12.0], workers=1, batch_designs=2)
     for hip in (8.0, 10.0):  # the two designs on the edge
-        r = results[(hip, None)]
-        assert r["start_heights"]["edge"] == 0.01
-        assert r["start_spread"] == pytest.approx(start_spread(r["start_heights"], r["height_m"]))
-        assert "multimodal" in r["flags"].split(";")
-    assert "edge" not in results[(6.0, None)]["start_heights"]
+        r = sweep.result_at(hip)
+        assert r.start_heights["edge"] == 0.01
+        assert r.start_spread == pytest.approx(start_spread(r.start_heights, r.height_m))
+        assert Flag.MULTIMODAL in r.flags
+    assert "edge" not in sweep.result_at(6.0).start_heights
 
 
 def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():
     from types import SimpleNamespace
-
-    from actuopt.sweep import _descends_from
 
     def run(height, success=True):
         return SimpleNamespace(success=success, objective=height, stance_time=0.3,
@@ -259,14 +258,14 @@ def test_backward_pass_skips_only_a_neighbour_whose_best_came_from_here():
     best = run(0.5)
     same, other = run(0.5), run(0.4)
     here, elsewhere = (2, 3), (2, 2)
-    parents = {id(same): (here, same), id(other): (here, other)}
     # A run from here reached the neighbour's best: its basin is known here.
-    assert _descends_from([best, same], best, here, parents)
+    assert descends_from([Attempt(best), Attempt(same, here)], best, here)
     # From here, but to another solution; or the best reached from elsewhere only.
-    assert not _descends_from([best, other], best, here, parents)
-    assert not _descends_from([best, same], best, elsewhere, parents)
-    # A failed run does not count, nor a stale entry whose id another object now has.
+    assert not descends_from([Attempt(best), Attempt(other, here)], best, here)
+    assert not descends_from([Attempt(best), Attempt(same, here)], best, elsewhere)
+    # A failed run does not count, nor a run that reached the best from no design
+    # (a cold start: only the origin an attempt carries counts, not its solution).
     failed = run(0.5, success=False)
-    assert not _descends_from([failed], best, here, {id(failed): (here, failed)})
+    assert not descends_from([Attempt(failed, here)], best, here)
     impostor = run(0.5)
-    assert not _descends_from([impostor], best, here, {id(impostor): (here, same)})
+    assert not descends_from([Attempt(impostor)], best, here)

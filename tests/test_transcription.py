@@ -3,7 +3,8 @@
 import pytest
 
 from actuopt.config import load_config
-from actuopt.solve import solve
+from actuopt.problem import solve
+from actuopt.result import Flag, JumpResult
 from actuopt.simulate import bang_bang_jump
 from actuopt.task import JumpTask
 
@@ -13,7 +14,7 @@ BASE = ["task.countermovement=false"]
 @pytest.mark.parametrize("method, intervals, tolerance", [
     ("hermite_simpson", 40, 0.005),
     ("trapezoidal", 80, 0.01),
-    ("backward_euler", 200, 0.03),
+    pytest.param("backward_euler", 200, 0.03, marks=pytest.mark.slow),  # the seed's: test_seed
 ])
 def test_transcriptions_agree_with_the_oracle(method, intervals, tolerance):
     config = load_config("mini-cheetah-1dof", overrides=BASE + [
@@ -22,7 +23,7 @@ def test_transcriptions_agree_with_the_oracle(method, intervals, tolerance):
     oracle = bang_bang_jump(JumpTask(config), 12.0)
     assert result.success
     assert result.height_m == pytest.approx(oracle["height"], rel=tolerance)
-    assert result.resim_height_m == pytest.approx(oracle["height"], rel=tolerance)
+    assert result.check.resim_height_m == pytest.approx(oracle["height"], rel=tolerance)
 
 
 def test_failure_is_reported_as_failure():
@@ -31,22 +32,23 @@ def test_failure_is_reported_as_failure():
     assert not result.success
     assert result.status.startswith("failed")
     assert result.height_m != result.height_m  # NaN, never a height
-    assert result.flags == "failed"
+    assert result.flags == {Flag.FAILED}
+    assert result.row()["flags"] == "failed"
 
 
-def test_result_is_an_optimize_result_with_samples():
-    from scipy.optimize import OptimizeResult
+def test_result_is_a_jump_result_with_samples():
     result = solve(load_config("mini-cheetah-1dof"), 10.0)
-    assert isinstance(result, OptimizeResult)
-    mid = result.t[-1] / 2
+    assert isinstance(result, JumpResult)
+    mid = result.trajectory.t[-1] / 2
     assert result.sample("angles", [mid]).shape == (1, 1)
+    assert result.trajectory.sample("angles", [mid]).shape == (1, 1)
 
 
 def test_torque_rate_integral_is_the_squared_relative_torque_rate_over_time():
     import casadi as ca
     import numpy as np
 
-    from actuopt.solve import transcription_for
+    from actuopt.problem import transcription_for
 
     config = load_config("mini-cheetah-2dof", overrides=["task.intervals=4"])
     tr = transcription_for(config)
@@ -74,8 +76,8 @@ def test_torque_smoothing_makes_the_folded_crouch_checkable():
     smooth = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=1e-5"])
     chattering = solve(plain, 9.0, 4.5)
     smoothed = solve(smooth, 9.0, 4.5)
-    assert chattering.resim_error > 0.1
-    assert smoothed.resim_error < 0.01
+    assert chattering.check.resim_error > 0.1
+    assert smoothed.check.resim_error < 0.01
     assert smoothed.height_m == pytest.approx(chattering.height_m, rel=0.01)
     assert smoothed.height_m < chattering.height_m  # the price costs a little height
 
@@ -86,5 +88,5 @@ def test_hip_clearance_keeps_the_body_off_the_ground():
     kept = solve(load_config("mini-cheetah-2dof", overrides=overrides + [
         "leg.hip_clearance=0.15"]), 6.0, 6.0)
     assert free.success and kept.success
-    assert free.hip_height.min() < 0.14  # the unconstrained crouch goes lower
-    assert kept.hip_height.min() >= 0.15 - 1e-6
+    assert free.trajectory.hip_height.min() < 0.14  # the unconstrained crouch goes lower
+    assert kept.trajectory.hip_height.min() >= 0.15 - 1e-6
