@@ -44,8 +44,8 @@ def height_curve(table, path, title=""):
     if len(unchecked) and len(unchecked) < len(ok):
         ax.plot(unchecked["hip_ratio"], unchecked["height_m"], ".", color="0.5",
                 label="failed the re-simulation check")
-    flagged = ok[flagged(ok["flags"], WARNING_FLAGS)]
-    ax.plot(flagged["hip_ratio"], flagged["height_m"], "o", mfc="none", color="k",
+    marked = ok[flagged(ok["flags"], WARNING_FLAGS)]
+    ax.plot(marked["hip_ratio"], marked["height_m"], "o", mfc="none", color="k",
             label="flagged")
     failed = table[~table["success"]]
     if len(failed):
@@ -83,8 +83,8 @@ def height_map(table, contour_path, surface_path, title=""):
         fig.colorbar(filled, ax=ax, label="jump height [m]")
     lo, hi = max(hips.min(), knees.min()), min(hips.max(), knees.max())
     ax.plot([lo, hi], [lo, hi], "k:", label="equal ratios")
-    flagged = ok[flagged(ok["flags"], WARNING_FLAGS)]
-    ax.plot(flagged["hip_ratio"], flagged["knee_ratio"], "o", mfc="none", color="w", ms=5,
+    marked = ok[flagged(ok["flags"], WARNING_FLAGS)]
+    ax.plot(marked["hip_ratio"], marked["knee_ratio"], "o", mfc="none", color="w", ms=5,
             label="flagged")
     failed = table[~table["success"]]
     ax.plot(failed["hip_ratio"], failed["knee_ratio"], "x", color="red", label="failed")
