@@ -26,6 +26,7 @@ from actuopt.execution import LocalBackend
 from actuopt.guard import DesignTimeout, deadline
 from actuopt.problem import JumpProblem
 from actuopt.progress import SweepMonitor, SweepObserver
+from actuopt.result import SCHEMA_VERSION
 from actuopt.store import STORE_NAME, SweepStore
 from actuopt.study import run_default_study
 from actuopt.sweep import run_sweep
@@ -107,6 +108,24 @@ def test_a_damaged_store_is_refused_unless_forced(tmp_path):
         SweepStore.open_for(tmp_path, TINY_SEED_1DOF)
     store = SweepStore.open_for(tmp_path, TINY_SEED_1DOF, force=True)
     assert store.count() == 0 and store.meta()["fingerprint"] == TINY_SEED_1DOF.fingerprint()
+    store.close()
+
+
+def test_a_store_of_another_result_schema_is_refused_unless_forced(run_cli, tmp_path):
+    """A store written before the result's redesign holds pickles of another class: it is
+    refused in one line that names --force (which starts afresh)."""
+    args = [*TINY_SWEEP, "--hip", "8", "--no-figures", "--quiet", "--workers", "1",
+            "--out", tmp_path]
+    SweepStore.open_for(tmp_path, TINY_SEED_1DOF).close()
+    with sqlite3.connect(tmp_path / STORE_NAME) as db:  # as the first schema left it
+        db.execute("DELETE FROM meta WHERE key = 'schema'")
+    status, _, stderr = run_cli(*args)
+    assert_one_line_exit_2(status, stderr, f"holds a sweep stored by another version of "
+                           f"actuopt (result schema 1, this one writes {SCHEMA_VERSION}); "
+                           "use --force to start afresh")
+    assert not (tmp_path / "results.csv").exists()
+    store = SweepStore.open_for(tmp_path, TINY_SEED_1DOF, force=True)  # what --force does
+    assert store.meta()["schema"] == str(SCHEMA_VERSION) and store.count() == 0
     store.close()
 
 
