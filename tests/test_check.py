@@ -112,7 +112,8 @@ def test_a_plan_the_leg_cannot_follow_fails_both_checks():
     assert result.success
     assert not result.check.resim_error < 1.0
     assert result.check.feedback_energy > 0.03
-    assert result.check.check_error > 0.03
+    assert not result.check.passed(0.01) and result.check.passed_by == ""
+    assert "pulls on the ground" in result.check.check_note
 
 
 def test_the_feedback_bandwidth_is_a_setting():

@@ -81,10 +81,11 @@ def test_answer_names_the_best_design_and_how_far_the_next_are(sweep_1d):
     table = sweep.table.sort_values("height_m", ascending=False)
     best, second = table.iloc[0], table.iloc[1]
     text = " ".join(answer_sentences(sweep))
-    assert f"Best design: {best['hip_ratio']:g}, {best['height_m']:.3f} m" in text
+    assert (f"The paper's answer (the optimizer's best, as the paper reports it): "
+            f"{best['hip_ratio']:g} at {best['height_m']:.4f} m, unchecked") in text
     loss = 100 * (second["height_m"] / best["height_m"] - 1)
     assert f"{second['hip_ratio']:g} {second['height_m']:.3f} m ({loss:+.2f}%)" in text
-    assert "no design passed the 1% re-simulation check" in text  # the seed's Euler step
+    assert "No design passed the 1% re-simulation check" in text  # the seed's Euler step
 
 
 @pytest.mark.parametrize("which, figures", [

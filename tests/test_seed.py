@@ -21,9 +21,10 @@ def test_seed_heights(preset, overrides, ratios, height):
     # Every start of the paper's own problem agrees here: no local optimum.
     assert max(result.start_heights.values()) - min(result.start_heights.values()) < 1e-4
     # The paper's backward Euler at its step is inaccurate: re-simulation says so, open
-    # loop and held on the plan by feedback alike.
+    # loop and held on the plan by feedback alike (2DoF: both replays pull on the ground).
     assert result.check.resim_error > 0.05
-    assert result.check.check_error > 0.05
+    assert not result.check.check_error <= 0.05
+    assert result.check.passed_by == "" and result.check.check_note
 
 
 @pytest.mark.slow

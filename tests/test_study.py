@@ -24,8 +24,9 @@ def test_default_study_writes_every_sweep_and_compares(tmp_path):
         assert (out / name / "summary.json").exists()
         assert (out / name / "report.html").exists()
     assert "The best design" in (out / "report.html").read_text()  # the comparison in words
-    assert "mini-cheetah-1dof vs seed-1dof: best ratio" in text
-    assert "10.5 0.612 m" in text and "no design passed the 1% check" in text
+    assert "mini-cheetah-1dof vs seed-1dof\n    The best design" in text
+    assert "10.5 at 0.6119 m, unchecked" in text
+    assert "No design passed the 1% re-simulation check" in text
 
 
 class _FineGridSwept(Exception):

@@ -50,7 +50,9 @@ def test_checked_height_is_the_height_that_passed_its_check():
     sweep = run_sweep(config, [6.0, 9.0, 12.0], workers=1)
     table = sweep.table
     accuracy = config.solver.accuracy
-    assert (table["check_error"] > accuracy).any(), "the coarse mesh should fail somewhere"
+    passes = table["check_error"] <= accuracy
+    assert not passes.all(), "the coarse mesh should fail somewhere"
+    assert (~passes & table["checked_height_m"].notna()).any(), "and be rescued by refinement"
     for _, row in table.iterrows():
         if row["check_error"] <= accuracy:
             assert row["checked_height_m"] == row["height_m"]
@@ -63,7 +65,7 @@ def test_checked_height_is_the_height_that_passed_its_check():
             else:
                 assert math.isnan(row["checked_height_m"])
     best = sweep.best_checked
-    assert best is None or best.diagnosis.checked_height_m == table["checked_height_m"].max()
+    assert best is not None and best.diagnosis.checked_height_m == table["checked_height_m"].max()
 
 
 @pytest.mark.parametrize("batch_designs", [2, 1])

@@ -135,9 +135,7 @@ def verdict(result, config) -> str:
                 f"(check error {100 * refined.refined_check_error:.2f}%)")
     elif refined.refined:
         tail = "; the finer mesh did not pass either"
-    error = "not computed" if check.check_error != check.check_error else \
-        f"{100 * check.check_error:.2f}% > {accuracy}"
-    return (f"FAILED the check: {kinds} (check error {error}): the optimizer's height "
+    return (f"FAILED the check: {kinds} ({check.check_note}): the optimizer's height "
             f"{result.height_m:.4f} m is not certified{tail}")
 
 

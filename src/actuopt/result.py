@@ -109,6 +109,7 @@ class Check:
             "within the envelope): what solver.accuracy bounds; empty if neither may")
     passed_by: str = declared("", report=True,
                               doc="the replay that passed: open_loop, tracked, or empty")
+    check_note: str = declared("", doc="why neither replay passed, in words")
 
     @classmethod
     def from_resimulation(cls, out: dict) -> "Check":
@@ -119,7 +120,8 @@ class Check:
                    tracked_status=out["tracked_status"],
                    tracked_min_ground_force_n=out["tracked_min_ground_force"],
                    feedback_envelope_excess=out["feedback_envelope_excess"],
-                   check_error=out["check_error"], passed_by=out["passed_by"])
+                   check_error=out["check_error"], passed_by=out["passed_by"],
+                   check_note=out["check_note"])
 
     def passed(self, accuracy: float) -> bool:
         """Whether the check error is within ``accuracy`` (a NaN error never passes)."""

@@ -177,6 +177,7 @@ def resimulate(task: JumpTask, transcription, raw, parameters,
     out["check_error"] = min(errors.values()) if errors else math.nan
     passing = {name: e for name, e in errors.items() if e <= task.config.solver.accuracy}
     out["passed_by"] = min(passing, key=passing.get) if passing else ""
+    out["check_note"] = check_note(task.config, out)
     return out
 
 
@@ -258,6 +259,30 @@ def envelope_excess(task: JumpTask, states, torque, parameters) -> float:
         worst = max(worst, max(float(np.max(-np.asarray(slack) / scale))
                                for slack, scale in zip(slacks, scales)))
     return worst
+
+
+def check_note(config, out: dict) -> str:
+    """Why each replay did not pass the design, in words ("" when one passed)."""
+    if out["passed_by"]:
+        return ""
+    leg, solver = config.leg, config.solver
+    least_force = -solver.ground_force_tol * GRAVITY * (leg.body_mass + leg.thigh_mass
+                                                        + leg.shank_mass)
+    notes = []
+    for name, status, force, error in (
+            ("open loop", out["resim_status"], out["resim_min_ground_force"], out["resim_error"]),
+            ("held on the plan", out["tracked_status"], out["tracked_min_ground_force"],
+             max(out["tracked_error"], out["feedback_energy"]))):
+        if status != "ok":
+            notes.append(f"{name}: {status}")
+        elif force < least_force:
+            notes.append(f"{name}, it pulls on the ground ({force:.3g} N)")
+        elif name != "open loop" and out["feedback_envelope_excess"] > solver.feedback_envelope_tol:
+            notes.append(f"{name}, its torque leaves the envelope by "
+                         f"{100 * out['feedback_envelope_excess']:.0f}%")
+        else:
+            notes.append(f"{name}, it is {100 * error:.2f}% off")
+    return "; ".join(notes)
 
 
 def admissible_errors(config, out: dict) -> dict[str, float]:
