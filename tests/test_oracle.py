@@ -17,7 +17,7 @@ def _check(gear):
     result = JumpProblem(CONFIG).solve(gear)
     oracle = bang_bang_jump(JumpTask(CONFIG), gear)
     assert result.success
-    assert result.height_m == pytest.approx(oracle["height"], rel=0.005)
+    assert result.height_m == pytest.approx(oracle["height"], rel=1e-3)  # the README: 0.1%
     assert result.check.resim_error < 0.01
     return result, oracle
 
