@@ -420,3 +420,25 @@ def greedy_push(leg: IndependentLeg, envelope: str) -> dict:
             "takeoff_time": takeoff_time, "end_time": t, "ended_by": ended_by,
             # Whether the takeoff came on or after the speed limit: then it lowered the height.
             "speed_limit_binds": hold_start is not None and takeoff_time >= hold_start}
+
+
+def replay_height(leg: IndependentLeg, times, torques, start_angles) -> float:
+    """Height of the open-loop stance from rest at ``start_angles`` under the joint
+    torques ``torques`` (one row per joint), linear between the ``times`` (the torque of
+    a node-linear transcription), integrated interval by interval (the torque has kinks
+    at the nodes): ``max(vz, 0)**2 / (2 g)`` at the last time."""
+    torques = np.atleast_2d(np.asarray(torques, float))
+    n = torques.shape[0]
+    state = np.concatenate([np.asarray(start_angles, float), np.zeros(n)])
+    for k in range(len(times) - 1):
+        t0, t1 = times[k], times[k + 1]
+        u0, u1 = torques[:, k], torques[:, k + 1]
+
+        def rhs(t, x, t0=t0, t1=t1, u0=u0, u1=u1):
+            torque = u0 + (t - t0) / (t1 - t0) * (u1 - u0)
+            return np.concatenate([x[n:], leg.stance(x[:n], x[n:], torque)[0]])
+
+        state = solve_ivp(rhs, (t0, t1), state, method="DOP853", rtol=1e-11,
+                          atol=1e-11).y[:, -1]
+    vz = leg.com(state[:n], state[n:])[3]
+    return max(vz, 0.0) ** 2 / (2 * GRAVITY)

@@ -9,6 +9,9 @@ import json
 import pandas as pd
 import pytest
 
+from actuopt.config import load_config
+from actuopt.problem import solve
+
 from helpers import actuopt_cli, assert_one_line_exit_2
 
 
@@ -113,10 +116,14 @@ def test_solve_writes_solution(tmp_path):
     out = tmp_path / "design"
     proc = actuopt_cli("solve", "--preset", "seed-1dof", "--hip", "10.5", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[0].startswith("FAILED the check: discretization")
     record = json.loads((out / "solution.json").read_text())
     assert record["success"] is True
     assert record["height_m"] == pytest.approx(0.612, rel=0.01)
-    assert record["resim_height_m"] > 0
+    # The paper's torque profile replayed in continuous time: 0.70 m (the README), so the
+    # design fails its check and solution.json says so.
+    assert record["resim_height_m"] == pytest.approx(0.70, abs=0.005)
+    assert record["artefact"] == "discretization" and record["checked_height_m"] is None
     series = record["series"]
     assert len(series["t"]) == 151 and len(series["ground_force"]) == 150
     for key in ("angles", "rates", "torque", "motor_speed", "ground_force"):
@@ -143,5 +150,10 @@ def test_sweep_writes_table_and_summary(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["designs"] == 3
     assert summary["config"]["task"]["intervals"] == 60
-    assert summary["best"]["height_m"] == pytest.approx(table["height_m"].max())
+    # The best design's height is that of the design solved on its own (every start of
+    # this problem agrees, so continuation changes nothing here).
+    best = summary["answer"]["optimizer"]
+    alone = solve(load_config("seed-1dof", config, ["task.stance_time=0.5"]), best["hip_ratio"])
+    assert best["height_m"] == pytest.approx(alone.height_m, rel=1e-6)
+    assert summary["best"]["hip_ratio"] == best["hip_ratio"]
     assert (out / "figures" / "height_vs_ratio.png").exists()

@@ -14,7 +14,7 @@ from actuopt.config import load_config
 from actuopt.simulate import bang_bang_jump
 from actuopt.task import JumpTask
 
-from independent_leg import IndependentLeg, greedy_push
+from independent_leg import replay_height, IndependentLeg, greedy_push
 
 PRESETS = ("seed-1dof", "seed-2dof", "mini-cheetah-1dof", "mini-cheetah-2dof")
 # Numbers unlike any preset's, so that a parameter taken from the wrong place (or a
@@ -154,3 +154,17 @@ def test_bang_bang_oracle_equals_the_greedy_push(envelope, gear):
     oracle = bang_bang_jump(JumpTask(config), gear)
     assert oracle["height"] == pytest.approx(exact["height"], rel=1e-7)
     assert oracle["takeoff_velocity"] == pytest.approx(exact["takeoff_velocity"], rel=1e-7)
+
+
+@pytest.mark.parametrize("preset, ratios", [("mini-cheetah-1dof", (10.5,)),
+                                            ("mini-cheetah-2dof", (5.0, 4.5))])
+def test_the_open_loop_replay_is_the_independent_models(preset, ratios):
+    """actuopt's open-loop re-simulation (CVODES on its own model) and the independent
+    model under the same torque profile (DOP853) give the same height."""
+    from actuopt.problem import solve
+
+    config = load_config(preset)
+    result = solve(config, *ratios)
+    replayed = replay_height(IndependentLeg.from_config(config, *ratios), result.trajectory.t,
+                             result.trajectory.torque, result.trajectory.angles[:, 0])
+    assert result.check.resim_height_m == pytest.approx(replayed, rel=1e-6)

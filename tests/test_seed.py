@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from actuopt.config import load_config
+from independent_leg import IndependentLeg, replay_height
 from actuopt.problem import JumpProblem, solve
 from actuopt.sweep import parse_range, run_sweep
 
@@ -68,7 +69,12 @@ def test_seed_1dof_drop_is_a_local_optimum_then_the_discretization():
     assert (fine["resim_error"] < 0.01).all()
     smooth = fine["height_m"]
     assert smooth[32.0] > 0.85 * smooth[31.5]
-    assert smooth[31.0] == pytest.approx(0.1144, rel=0.01)
+    # The accurate height at 31 is the jump of its torque profile on the independent
+    # Newton-Euler model of the leg (tests/independent_leg.py), not only actuopt's own.
+    result = solve(accurate, 31.0)
+    replayed = replay_height(IndependentLeg.from_config(accurate, 31.0), result.trajectory.t,
+                             result.trajectory.torque, result.trajectory.angles[:, 0])
+    assert smooth[31.0] == pytest.approx(replayed, rel=1e-3)
 
 
 @pytest.mark.slow
