@@ -89,6 +89,7 @@ def test_the_tracked_replay_sees_torque_the_plan_does_not_have(one_dof, scale):
     assert check["check_error"] > 0.02
 
 
+@pytest.mark.slow  # the physical 2DoF preset from every start: seconds
 def test_an_open_loop_unstable_plan_passes_the_tracked_check():
     """Hip 13, knee 1 of the physical leg: open loop, the replay diverges (a deviation
     doubles about every 7 ms of the push), but the plan is consistent: held on it, the
@@ -103,6 +104,7 @@ def test_an_open_loop_unstable_plan_passes_the_tracked_check():
     assert check.check_error == max(check.tracked_error, check.feedback_energy)
 
 
+@pytest.mark.slow  # the physical 2DoF leg from every start: seconds
 def test_a_plan_the_leg_cannot_follow_fails_both_checks():
     """Hip 5, knee 1 on 40 intervals (the preset has 60 for this reason): the mesh's plan
     is not a motion of the leg under its torques: held on it, the leg needs the feedback

@@ -154,6 +154,7 @@ def _synthetic_grid(folder: Path, template: Path, side: int = 100):
                               np.array(scales), np.array(codes)), folder)
 
 
+@pytest.mark.slow  # a report of 10,000 designs
 def test_report_of_a_100x100_grid_stays_under_20_mb(sweep_2d, tmp_path):
     folder, _ = sweep_2d
     _synthetic_grid(tmp_path, folder)

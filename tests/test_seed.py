@@ -11,8 +11,9 @@ from actuopt.sweep import parse_range, run_sweep
 @pytest.mark.parametrize("preset, overrides, ratios, height", [
     ("seed-1dof", [], (10.5,), 0.612),
     ("seed-1dof", ["leg.body_mass=1.315"], (12.5,), 0.511),
-    ("seed-2dof", [], (9.0, 9.0), 0.882),
-    ("seed-2dof", [], (10.0, 10.0), 0.884),
+    # The 2DoF program (250 intervals) takes seconds to build and to solve.
+    pytest.param("seed-2dof", [], (9.0, 9.0), 0.882, marks=pytest.mark.slow),
+    pytest.param("seed-2dof", [], (10.0, 10.0), 0.884, marks=pytest.mark.slow),
 ])
 def test_seed_heights(preset, overrides, ratios, height):
     result = solve(load_config(preset, overrides=overrides), *ratios)

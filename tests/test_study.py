@@ -15,6 +15,7 @@ SMALL = [
 ]
 
 
+@pytest.mark.slow  # two sweeps of full presets, with their reports
 def test_default_study_writes_every_sweep_and_compares(tmp_path):
     out = tmp_path / "study"
     text = run_default_study(out, figures=False, studies=SMALL)
