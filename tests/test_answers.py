@@ -24,6 +24,7 @@ def run_cli(args, capsys):
     return stop.value.code, capsys.readouterr().out.splitlines()
 
 
+@pytest.mark.slow
 def test_solve_says_first_that_a_design_failed_its_check(tmp_path, capsys):
     """The paper's (11, 8.5): the optimizer's 0.867 m fails the check; --require-check
     turns that into exit status 3, and solution.json names the artefact."""

@@ -26,6 +26,7 @@ def test_the_seed_problem_solved_accurately_jumps_0_608_m_at_10_5():
     assert result.passed
 
 
+@pytest.mark.slow
 def test_the_paper_failed_2dof_jump_at_11_8_5_does_not_occur():
     result = solve(load_config("seed-2dof"), 11.0, 8.5)
     assert result.success and result.height_m == pytest.approx(0.867, abs=0.0005)

@@ -156,8 +156,9 @@ def test_bang_bang_oracle_equals_the_greedy_push(envelope, gear):
     assert oracle["takeoff_velocity"] == pytest.approx(exact["takeoff_velocity"], rel=1e-7)
 
 
-@pytest.mark.parametrize("preset, ratios", [("mini-cheetah-1dof", (10.5,)),
-                                            ("mini-cheetah-2dof", (5.0, 4.5))])
+@pytest.mark.parametrize("preset, ratios", [
+    ("mini-cheetah-1dof", (10.5,)),
+    pytest.param("mini-cheetah-2dof", (5.0, 4.5), marks=pytest.mark.slow)])
 def test_the_open_loop_replay_is_the_independent_models(preset, ratios):
     """actuopt's open-loop re-simulation (CVODES on its own model) and the independent
     model under the same torque profile (DOP853) give the same height."""
