@@ -80,6 +80,7 @@ def test_parallel_batches_equal_one_process(batch_designs):
     assert list(one["starts"]) == list(two["starts"])
 
 
+@pytest.mark.slow
 def test_lattice_on_a_2dof_grid_is_the_grids_and_needs_no_particular_worker_count(monkeypatch):
     # A coarse mesh (10 intervals): what is checked is where the starts are made.
     config = load_config("mini-cheetah-2dof", overrides=[

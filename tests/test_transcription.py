@@ -82,6 +82,7 @@ def test_torque_smoothing_makes_the_folded_crouch_checkable():
     assert smoothed.height_m < chattering.height_m  # the price costs a little height
 
 
+@pytest.mark.slow
 def test_hip_clearance_keeps_the_body_off_the_ground():
     overrides = ["task.intervals=20", 'solver.starts=["countermovement"]']
     free = solve(load_config("mini-cheetah-2dof", overrides=overrides), 6.0, 6.0)

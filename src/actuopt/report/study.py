@@ -6,16 +6,9 @@ import json
 import os
 from pathlib import Path
 
+from actuopt.answer import ratio_text
 from actuopt.errors import ActuoptError
-from actuopt.report.content import (
-    NEAR_BEST,
-    SweepFolder,
-    ranked,
-    ratio_text,
-    span_text,
-    read_sweep_folder,
-    ridge,
-)
+from actuopt.report.content import NEAR_BEST, SweepFolder, ranked, read_sweep_folder, ridge, span_text
 
 # A run folder's own record: which of its studies its page sets side by side. The run
 # writes it, so that the report needs nothing from the code that ran the studies.
