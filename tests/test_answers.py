@@ -10,10 +10,9 @@ import pytest
 from actuopt.answer import answer_lines
 from actuopt.cli import main
 from actuopt.config import load_config
-from actuopt.model import GRAVITY
 from actuopt.problem import JumpProblem
 from actuopt.report.content import answer_sentences, read_sweep_folder
-from actuopt.simulate import admissible_errors, resimulate
+from actuopt.simulate import admissible_errors, ground_pull, resimulate
 from actuopt.study import run_default_study
 
 
@@ -111,36 +110,40 @@ def test_a_plan_whose_replay_pulls_on_the_ground_fails(physical_plan):
     problem, result = physical_plan
     pushing = copy.copy(result.solution)
     pushing.controls = result.solution.controls * 1.3
-    p = problem.parameters(10.5)
-    out = resimulate(problem.task, problem.transcription, pushing, p)
-    leg = problem.config.leg
-    weight = GRAVITY * (leg.body_mass + leg.thigh_mass + leg.shank_mass)
-    assert out["resim_min_ground_force"] < -problem.config.solver.ground_force_tol * weight
+    out = resimulate(problem.task, problem.transcription, pushing, problem.parameters(10.5))
+    assert out["resim_min_ground_force"] < 0
+    assert out["resim_ground_pull"] > problem.config.solver.ground_pull_tol
     assert "open_loop" not in admissible_errors(problem.config, out)
+    assert "open loop, it pulls on the ground" in out["check_note"]
     assert out["passed_by"] == ""
     assert not out["check_error"] <= problem.config.solver.accuracy
 
 
 def test_pulling_on_the_ground_alone_fails_a_replay(physical_plan):
-    """The criterion apart from the height: a replay of perfect height that pulls on
-    the ground by more than the tolerance is not admissible; within it, it is."""
-    problem = physical_plan[0]
-    leg = problem.config.leg
-    weight = GRAVITY * (leg.body_mass + leg.thigh_mass + leg.shank_mass)
-    tol = problem.config.solver.ground_force_tol
-    out = {"resim_error": 0.0, "resim_min_ground_force": -1.01 * tol * weight,
-           "tracked_error": 0.0, "feedback_energy": 0.0,
-           "tracked_min_ground_force": -0.99 * tol * weight, "feedback_envelope_excess": 0.0}
-    assert admissible_errors(problem.config, out) == {"tracked": 0.0}
-    out["feedback_envelope_excess"] = 2 * problem.config.solver.feedback_envelope_tol
-    assert admissible_errors(problem.config, out) == {}
+    """The criteria apart from the height: a replay of perfect height that pulls on the
+    ground by more than the tolerance is not admissible; within it, it is; and a held
+    replay with too much torque outside the envelope is not either."""
+    config = physical_plan[0].config
+    tol = config.solver.ground_pull_tol
+    out = {"resim_error": 0.0, "resim_ground_pull": 1.01 * tol,
+           "tracked_error": 0.0, "feedback_energy": 0.0, "tracked_ground_pull": 0.99 * tol,
+           "torque_outside_envelope": 0.0}
+    assert admissible_errors(config, out) == {"tracked": 0.0}
+    out["torque_outside_envelope"] = 1.01 * config.solver.envelope_excess_tol
+    assert admissible_errors(config, out) == {}
+
+
+def test_ground_pull_is_the_negative_impulse_over_the_positive():
+    # 2 s at +10 N and 1 s at -5 N: it pulls a quarter of what it pushes.
+    assert ground_pull([10.0, -5.0, 0.0], [2.0, 1.0, 3.0]) == pytest.approx(0.25)
+    assert ground_pull([1.0, 2.0], [1.0, 1.0]) == 0.0
 
 
 def test_a_consistent_plan_keeps_the_ground_and_the_envelope(physical_plan):
     result = physical_plan[1]
     check = result.check
     assert check.resim_status == "ok" and check.tracked_status == "ok"
-    assert check.resim_min_ground_force_n > -0.05
-    assert check.feedback_envelope_excess < 0.01
-    assert check.passed_by == "open_loop"
+    assert check.resim_ground_pull == 0.0 and check.tracked_ground_pull < 1e-3
+    assert check.torque_outside_envelope < 1e-3
+    assert check.passed_by == "open_loop" and check.check_note == ""
     assert np.isfinite(check.check_error) and check.check_error < 1e-4

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from actuopt.config import load_config
-from actuopt.simulate import bang_bang_jump
+from actuopt.oracle import bang_bang_jump
 from actuopt.task import JumpTask
 
 from independent_leg import replay_height, IndependentLeg, greedy_push

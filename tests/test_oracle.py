@@ -3,7 +3,7 @@
 import pytest
 
 from actuopt.config import load_config
-from actuopt.simulate import bang_bang_jump
+from actuopt.oracle import bang_bang_jump
 from actuopt.problem import JumpProblem, solve
 from actuopt.result import Flag
 from actuopt.task import JumpTask

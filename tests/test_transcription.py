@@ -5,7 +5,7 @@ import pytest
 from actuopt.config import load_config
 from actuopt.problem import solve
 from actuopt.result import Flag, JumpResult
-from actuopt.simulate import bang_bang_jump
+from actuopt.oracle import bang_bang_jump
 from actuopt.task import JumpTask
 
 BASE = ["task.countermovement=false"]

@@ -61,7 +61,9 @@ def answer_lines(table, config) -> list[str]:
     solved = int(table["success"].sum())
     passed = int(table["checked_height_m"].notna().sum())
     count = f"{passed} of {len(table)} designs passed the {accuracy} re-simulation check"
-    unchecked = (f"{ratio_text(optimizer, dof)} at {optimizer['height_m']:.4f} m, unchecked "
+    verdict = ("passed its check" if optimizer["checked_height_m"] == optimizer["height_m"]
+               else "unchecked")
+    unchecked = (f"{ratio_text(optimizer, dof)} at {optimizer['height_m']:.4f} m, {verdict} "
                  f"(its check error {_percent(optimizer['check_error'])})")
     lines = []
     if paper_formulation(config):

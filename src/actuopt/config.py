@@ -204,14 +204,13 @@ class SolverConfig(_Section):
     accuracy: Positive = Field(0.01, description=(
         "Bound on `check_error` (relative), above which a design fails its check (a "
         "discretization artefact)."))
-    ground_force_tol: NonNegative = Field(0.05, description=(
-        "How far below zero a replay's ground force may go, as a share of the leg's "
-        "weight, and still pass the design: a replay that pulls on the ground is not a "
-        "jump."))
-    feedback_envelope_tol: NonNegative = Field(0.05, description=(
-        "How far the tracked replay's torque (plan plus feedback) may leave the motor "
-        "envelope, relative to the limit it passes (g*Ts, S/g, g*b), and still pass the "
-        "design."))
+    ground_pull_tol: NonNegative = Field(0.01, description=(
+        "How much a replay may pull on the ground and still pass the design: the "
+        "impulse of its negative ground force over that of its positive one. A replay "
+        "that pulls on the ground is not a jump."))
+    envelope_excess_tol: NonNegative = Field(0.01, description=(
+        "How much of the tracked replay's torque impulse (plan plus feedback) may lie "
+        "beyond the motor's torque limits and voltage line and still pass the design."))
     tracking_bandwidth: Positive = Field(300.0, description=(
         "Bandwidth of the feedback that holds the tracked re-simulation on the plan "
         "[rad/s]. It must outrun the crouch's open-loop instability: a deviation doubles "

@@ -1,4 +1,4 @@
-"""Checks by simulation: re-simulating a solution, and the bang-bang oracle."""
+"""The check by simulation: re-simulating a solution open loop and held on its plan."""
 
 from __future__ import annotations
 
@@ -7,11 +7,10 @@ import math
 
 import casadi as ca
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from actuopt.model import GRAVITY, PARAMETERS
-from actuopt.motor import envelope_slack, max_torque_at_speed
-from actuopt.task import TASK_PARAMETERS, JumpTask
+from actuopt.model import PARAMETERS
+from actuopt.motor import envelope_slack
+from actuopt.task import JumpTask
 from actuopt.task.jump import leg_model
 
 RTOL, ATOL = 1e-10, 1e-10
@@ -189,7 +188,7 @@ def _gave_up(exc: RuntimeError) -> str:
 def _open_loop(task, x0, profile, model_columns, planned, parameters) -> dict:
     nan = math.nan
     out = {"resim_height": nan, "resim_error": nan, "resim_min_ground_force": nan,
-           "resim_status": "ok"}
+           "resim_ground_pull": nan, "resim_status": "ok"}
     u_start, u_end, _ = profile
     intervals = model_columns.shape[1]
     integrate = _stance_integrator(task.dof, task.convention, intervals)
@@ -206,16 +205,18 @@ def _open_loop(task, x0, profile, model_columns, planned, parameters) -> dict:
                               np.hstack([u_end, 0.5 * (u_start + u_end)]),
                               model_columns[:, 0])).ravel()
     height = task.height(ends[:, -1], parameters)
+    steps = np.tile(profile[2].ravel() / 2, 2)  # each end and middle stands for half an interval
     out.update(resim_height=height, resim_error=_relative_error(planned, height),
-               resim_min_ground_force=float(forces.min()), resim_final_state=ends[:, -1])
+               resim_min_ground_force=float(forces.min()),
+               resim_ground_pull=ground_pull(forces, steps), resim_final_state=ends[:, -1])
     return out
 
 
 def _tracked(task, x0, inputs, model_columns, planned, parameters) -> dict:
     nan = math.nan
     out = {"tracked_status": "ok", "tracked_height": nan, "tracked_error": nan,
-           "feedback_energy": nan, "tracked_min_ground_force": nan,
-           "feedback_envelope_excess": nan}
+           "feedback_energy": nan, "tracked_min_ground_force": nan, "tracked_ground_pull": nan,
+           "feedback_envelope_excess": nan, "torque_outside_envelope": nan}
     intervals = model_columns.shape[1]
     integrate = _tracking_integrator(task.dof, task.convention, intervals)
     columns = np.vstack(inputs + [model_columns])
@@ -236,50 +237,65 @@ def _tracked(task, x0, inputs, model_columns, planned, parameters) -> dict:
     torque = np.asarray(_tracked_torque(task.dof, task.convention).map(intervals)(
         ends, np.ones((1, intervals)), columns))
     forces = np.asarray(task.model.ground_force.map(intervals)(ends, torque, model_columns[:, 0]))
+    steps = np.asarray(inputs[2]).ravel()
+    worst, outside = envelope_excess(task, ends, torque, parameters, steps)
     out.update(tracked_height=height, tracked_error=_relative_error(planned, height),
                feedback_energy=float(share), tracked_min_ground_force=float(forces.min()),
-               feedback_envelope_excess=envelope_excess(task, ends, torque, parameters))
+               tracked_ground_pull=ground_pull(forces.ravel(), steps),
+               feedback_envelope_excess=worst, torque_outside_envelope=outside)
     return out
 
 
-def envelope_excess(task: JumpTask, states, torque, parameters) -> float:
-    """How far joint torques ``torque`` at ``states`` leave the motor envelope: the
-    largest violation of any of its limits, relative to that limit's scale (the peak
-    torque g*Ts, the top speed S/g, the line's intercept g*b); 0 inside it."""
+def ground_pull(forces, steps) -> float:
+    """How much a replay pulls on the ground: the impulse of its negative ground force
+    over that of its positive one (samples ``forces``, each standing for ``steps`` s)."""
+    forces, steps = np.ravel(forces), np.ravel(steps)
+    pushed = float(np.sum(np.maximum(forces, 0) * steps))
+    pulled = float(np.sum(np.maximum(-forces, 0) * steps))
+    return pulled / pushed if pushed > 0 else math.inf
+
+
+def envelope_excess(task: JumpTask, states, torque, parameters, steps) -> tuple[float, float]:
+    """How far joint torques ``torque`` at ``states`` (samples standing for ``steps`` s)
+    leave the motor envelope: the largest violation of any of its limits, relative to
+    that limit's scale (the peak torque g*Ts, the top speed S/g, the line's intercept
+    g*b; 0 inside), and the torque impulse beyond the torque limits and the line over
+    the whole torque impulse."""
     motor = task.motor
     speeds = np.asarray(task.model.joint_speed.map(states.shape[1])(states))
-    worst = 0.0
+    worst, beyond, total = 0.0, 0.0, 0.0
     for j, (gear, sides) in enumerate(zip(task.gears(parameters), task.line_sides)):
         gear = float(gear)
-        slacks = envelope_slack(torque[j], speeds[j], gear, motor.saturation_torque,
-                                motor.free_speed, motor.line_intercept, motor.line_slope,
-                                task.envelope, sides)
+        slacks = [np.asarray(slack, float).ravel() for slack in envelope_slack(
+            torque[j], speeds[j], gear, motor.saturation_torque, motor.free_speed,
+            motor.line_intercept, motor.line_slope, task.envelope, sides)]
         scales = [gear * motor.saturation_torque] * 2 + [motor.free_speed / gear] * 2
         scales += [gear * motor.line_intercept] * (len(slacks) - 4)
-        worst = max(worst, max(float(np.max(-np.asarray(slack) / scale))
+        worst = max(worst, max(float(np.max(-slack / scale))
                                for slack, scale in zip(slacks, scales)))
-    return worst
+        torque_slacks = np.vstack(slacks[:2] + slacks[4:])  # N*m; the speed limits are not
+        beyond += float(np.sum(np.maximum(-torque_slacks.min(axis=0), 0) * steps))
+        total += float(np.sum(np.abs(torque[j]) * steps))
+    return worst, beyond / total if total > 0 else math.inf
 
 
 def check_note(config, out: dict) -> str:
     """Why each replay did not pass the design, in words ("" when one passed)."""
     if out["passed_by"]:
         return ""
-    leg, solver = config.leg, config.solver
-    least_force = -solver.ground_force_tol * GRAVITY * (leg.body_mass + leg.thigh_mass
-                                                        + leg.shank_mass)
+    solver = config.solver
     notes = []
-    for name, status, force, error in (
-            ("open loop", out["resim_status"], out["resim_min_ground_force"], out["resim_error"]),
-            ("held on the plan", out["tracked_status"], out["tracked_min_ground_force"],
+    for name, status, pull, error in (
+            ("open loop", out["resim_status"], out["resim_ground_pull"], out["resim_error"]),
+            ("held on the plan", out["tracked_status"], out["tracked_ground_pull"],
              max(out["tracked_error"], out["feedback_energy"]))):
         if status != "ok":
             notes.append(f"{name}: {status}")
-        elif force < least_force:
-            notes.append(f"{name}, it pulls on the ground ({force:.3g} N)")
-        elif name != "open loop" and out["feedback_envelope_excess"] > solver.feedback_envelope_tol:
-            notes.append(f"{name}, its torque leaves the envelope by "
-                         f"{100 * out['feedback_envelope_excess']:.0f}%")
+        elif not pull <= solver.ground_pull_tol:
+            notes.append(f"{name}, it pulls on the ground ({100 * pull:.3g}% of its push)")
+        elif name != "open loop" and not out["torque_outside_envelope"] <= solver.envelope_excess_tol:
+            notes.append(f"{name}, {100 * out['torque_outside_envelope']:.3g}% of its torque "
+                         "lies outside the envelope")
         else:
             notes.append(f"{name}, it is {100 * error:.2f}% off")
     return "; ".join(notes)
@@ -287,104 +303,16 @@ def check_note(config, out: dict) -> str:
 
 def admissible_errors(config, out: dict) -> dict[str, float]:
     """The height errors of the replays that may pass a design: a replay counts only if
-    it keeps the ground force above ``-solver.ground_force_tol`` of the leg's weight
-    (pulling on the ground is not a jump) and, held on the plan, its torque inside the
-    envelope within ``solver.feedback_envelope_tol``."""
-    leg, solver = config.leg, config.solver
-    weight = GRAVITY * (leg.body_mass + leg.thigh_mass + leg.shank_mass)
-    least_force = -solver.ground_force_tol * weight
+    it pulls on the ground (its negative ground force's impulse over its positive one)
+    by at most ``solver.ground_pull_tol`` (pulling on the ground is not a jump) and,
+    held on the plan, puts at most ``solver.envelope_excess_tol`` of its torque impulse
+    outside the motor envelope."""
+    solver = config.solver
     errors = {}
-    if out["resim_min_ground_force"] >= least_force:
+    if out["resim_ground_pull"] <= solver.ground_pull_tol:
         errors["open_loop"] = out["resim_error"]
-    if out["tracked_min_ground_force"] >= least_force \
-            and out["feedback_envelope_excess"] <= solver.feedback_envelope_tol:
+    if out["tracked_ground_pull"] <= solver.ground_pull_tol \
+            and out["torque_outside_envelope"] <= solver.envelope_excess_tol:
         # Both the height and the energy the feedback added must be small.
         errors["tracked"] = max(out["tracked_error"], out["feedback_energy"])
     return {name: error for name, error in errors.items() if not math.isnan(error)}
-
-
-def bang_bang_jump(task: JumpTask, hip: float, samples: int = 4000) -> dict:
-    """Exact optimum of the 1DoF jump without countermovement.
-
-    Pushing with the largest feasible torque at every instant gives the highest speed
-    at every angle (phase-plane trajectories cannot cross), so the best jump is this
-    push, taking off at the instant of greatest height before a joint limit, the
-    stance-time limit, or the foot leaving the ground (``F <= 0``) ends it. On the box
-    envelope the joint speed may not pass ``S/g``: there the push holds that speed with
-    the torque that keeps it (while the torque limit allows).
-    """
-    if task.dof != 1:
-        raise ValueError("the bang-bang oracle is for the 1DoF leg")
-    parameters = task.parameters(hip)
-    par = dict(zip(TASK_PARAMETERS, parameters))
-    motor, model, mp = task.motor, task.model, parameters[: len(PARAMETERS)]
-    top_speed = motor.free_speed / hip if task.envelope == "box" else math.inf
-
-    def joint_speed(x):
-        return float(np.asarray(model.joint_speed(x)).ravel()[0])
-
-    def pushing_torque(x):
-        return np.array([float(max_torque_at_speed(joint_speed(x), hip, motor, task.envelope))])
-
-    def holding_torque(x):
-        """The torque of zero joint acceleration (the acceleration is affine in it)."""
-        free = float(np.asarray(model.acceleration(x, [0.0], mp)).ravel()[0])
-        unit = float(np.asarray(model.acceleration(x, [1.0], mp)).ravel()[0]) - free
-        return np.array([-free / unit])
-
-    segments = _greedy_segments(model, mp, par, pushing_torque, holding_torque, top_speed,
-                                hip * motor.saturation_torque, joint_speed)
-    end = segments[-1].t[-1]
-
-    def vertical_speed(t):
-        sol = next(s for s in segments if t <= s.t[-1]) if t < end else segments[-1]
-        return float(model.com(sol.sol(t), mp)[3])
-
-    # The switches between pushing and holding are kinks of vz: candidates of their own.
-    switches = [s.t[-1] for s in segments]
-    t = np.union1d(np.linspace(0, end, samples), switches)
-    vz = np.array([vertical_speed(ti) for ti in t])
-    best = int(np.argmax(np.maximum(vz, 0)))
-    # Refine the takeoff instant around the best sample.
-    lo, hi = t[max(best - 1, 0)], t[min(best + 1, len(t) - 1)]
-    fine = np.union1d(np.linspace(lo, hi, 201), [s for s in switches if lo <= s <= hi])
-    vz_fine = np.array([vertical_speed(ti) for ti in fine])
-    i = int(np.argmax(np.maximum(vz_fine, 0)))
-    return {"height": float(max(vz_fine[i], 0.0) ** 2 / (2 * GRAVITY)),
-            "takeoff_time": float(fine[i]), "takeoff_velocity": float(vz_fine[i])}
-
-
-def _greedy_segments(model, mp, par, pushing_torque, holding_torque, top_speed, peak_torque,
-                     joint_speed, max_segments: int = 20) -> list:
-    """Integrate the greedy push: full torque, or holding the joint at ``top_speed``
-    once it gets there (until holding needs more than ``peak_torque``); stops at the
-    joint limit, at liftoff or at the stance-time limit. Returns the dense solutions."""
-    x, start, end = np.array([par["start_thigh"], 0.0]), 0.0, par["max_stance_time"]
-    holding = False
-    segments = []
-    for _ in range(max_segments):
-        torque = holding_torque if holding else pushing_torque
-
-        def rhs(t, state, torque=torque):
-            return np.concatenate([state[1:], np.asarray(
-                model.acceleration(state, torque(state), mp)).ravel()])
-
-        def at_limit(t, state):
-            return par["thigh_max"] - state[0]
-
-        def lifts_off(t, state, torque=torque):
-            return float(model.ground_force(state, torque(state), mp))
-
-        def switches(t, state, torque=torque):
-            if holding:
-                return peak_torque - abs(float(torque(state)[0]))
-            return top_speed - abs(joint_speed(state))
-        for event in (at_limit, lifts_off, switches):
-            event.terminal = True
-        sol = solve_ivp(rhs, (start, end), x, method="DOP853", rtol=RTOL, atol=ATOL,
-                        events=[at_limit, lifts_off, switches], dense_output=True)
-        segments.append(sol)
-        if sol.status != 1 or not len(sol.t_events[2]) or any(len(e) for e in sol.t_events[:2]):
-            return segments
-        start, x, holding = sol.t[-1], sol.y[:, -1], not holding
-    return segments
