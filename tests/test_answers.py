@@ -125,7 +125,8 @@ def test_pulling_on_the_ground_alone_fails_a_replay(physical_plan):
     replay with too much torque outside the envelope is not either."""
     config = physical_plan[0].config
     tol = config.solver.ground_pull_tol
-    out = {"resim_error": 0.0, "resim_ground_pull": 1.01 * tol,
+    out = {"resim_status": "ok", "tracked_status": "ok",
+           "resim_error": 0.0, "resim_ground_pull": 1.01 * tol,
            "tracked_error": 0.0, "feedback_energy": 0.0, "tracked_ground_pull": 0.99 * tol,
            "torque_outside_envelope": 0.0}
     assert admissible_errors(config, out) == {"tracked": 0.0}

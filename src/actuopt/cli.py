@@ -183,9 +183,9 @@ def sweep(preset, config_file, overrides, hip, knee, out, no_figures, require_ch
                                      **options)
     finally:
         options["observer"].close()
-    from actuopt.study import answer_lines
+    from actuopt.answer import answer_lines
 
-    for line in answer_lines(result):
+    for line in answer_lines(result.table, result.config):
         click.echo(line)
     best = result.best_checked or result.best
     if best is not None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from actuopt.config import Config
-from actuopt.motor import envelope_slack
+from actuopt.motor import envelope_scales, envelope_slack
 from actuopt.result import Flag
 from actuopt.task import JumpTask
 
@@ -24,8 +24,7 @@ def envelope_margin(config: Config, torque, speed, gear, sides) -> np.ndarray:
     motor = config.motor.motor()
     slacks = envelope_slack(torque, speed, gear, motor.saturation_torque, motor.free_speed,
                             motor.line_intercept, motor.line_slope, config.motor.envelope, sides)
-    scales = [gear * motor.saturation_torque] * 2 + [motor.free_speed / gear] * 2
-    scales += [gear * motor.line_intercept] * (len(slacks) - 4)
+    scales = envelope_scales(gear, motor, len(slacks))
     return np.min([np.asarray(s) / sc for s, sc in zip(slacks, scales)], axis=0)
 
 

@@ -223,9 +223,21 @@ def solve(config: Config, hip: float, knee: float | None = None) -> JumpResult:
     result = JumpProblem(config).solve(hip, knee)
     if refined_here(config, result):
         refined = JumpProblem(refinement_config(config)).solve(hip, knee)
-        diagnosis = result.diagnosis
-        diagnosis.refined = True
-        diagnosis.refined_height_m = refined.height_m if refined.success else math.nan
-        diagnosis.refined_check_error = refined.check.check_error if refined.success else math.nan
-        result.solve_time_s += refined.solve_time_s
+        record_refinement(result, *refinement_values(refined))
     return diagnose_design(config, result)
+
+
+def refinement_values(refined: JumpResult) -> tuple[float, float, float]:
+    """``(height, check error, seconds)`` of a re-solve on the finer mesh; NaN height and
+    error for a re-solve that failed."""
+    ok = refined.success
+    return (refined.height_m if ok else math.nan, refined.check.check_error if ok else math.nan,
+            refined.solve_time_s)
+
+
+def record_refinement(result: JumpResult, height: float, error: float, seconds: float):
+    """Record a design's re-solve on the finer mesh in its diagnosis (in place)."""
+    diagnosis = result.diagnosis
+    diagnosis.refined = True
+    diagnosis.refined_height_m, diagnosis.refined_check_error = height, error
+    result.solve_time_s += seconds

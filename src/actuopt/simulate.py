@@ -9,7 +9,7 @@ import casadi as ca
 import numpy as np
 
 from actuopt.model import PARAMETERS
-from actuopt.motor import envelope_slack
+from actuopt.motor import envelope_scales, envelope_slack
 from actuopt.task import JumpTask
 from actuopt.task.jump import leg_model
 
@@ -269,8 +269,7 @@ def envelope_excess(task: JumpTask, states, torque, parameters, steps) -> tuple[
         slacks = [np.asarray(slack, float).ravel() for slack in envelope_slack(
             torque[j], speeds[j], gear, motor.saturation_torque, motor.free_speed,
             motor.line_intercept, motor.line_slope, task.envelope, sides)]
-        scales = [gear * motor.saturation_torque] * 2 + [motor.free_speed / gear] * 2
-        scales += [gear * motor.line_intercept] * (len(slacks) - 4)
+        scales = envelope_scales(gear, motor, len(slacks))
         worst = max(worst, max(float(np.max(-slack / scale))
                                for slack, scale in zip(slacks, scales)))
         torque_slacks = np.vstack(slacks[:2] + slacks[4:])  # N*m; the speed limits are not
@@ -279,40 +278,45 @@ def envelope_excess(task: JumpTask, states, torque, parameters, steps) -> tuple[
     return worst, beyond / total if total > 0 else math.inf
 
 
+def _replays(out: dict):
+    """``(key, name, status, ground pull, torque outside the envelope, error)`` of each
+    replay (the tracked one's error is the larger of its height error and the energy its
+    feedback added: both must be small)."""
+    yield ("open_loop", "open loop", out["resim_status"], out["resim_ground_pull"], 0.0,
+           out["resim_error"])
+    yield ("tracked", "held on the plan", out["tracked_status"], out["tracked_ground_pull"],
+           out["torque_outside_envelope"], max(out["tracked_error"], out["feedback_energy"]))
+
+
+def _why_not_admissible(config, status, pull, outside) -> str | None:
+    """Why a replay may not pass a design, or None: it must have run to its end, pull on
+    the ground (its negative ground force's impulse over its positive one) by at most
+    ``solver.ground_pull_tol`` (pulling on the ground is not a jump), and put at most
+    ``solver.envelope_excess_tol`` of its torque impulse outside the motor envelope."""
+    solver = config.solver
+    if status != "ok":
+        return status
+    if not pull <= solver.ground_pull_tol:
+        return f"it pulls on the ground ({100 * pull:.3g}% of its push)"
+    if not outside <= solver.envelope_excess_tol:
+        return f"{100 * outside:.3g}% of its torque lies outside the envelope"
+    return None
+
+
+def admissible_errors(config, out: dict) -> dict[str, float]:
+    """The height errors of the replays that may pass a design (see
+    :func:`_why_not_admissible`)."""
+    return {key: error for key, _, status, pull, outside, error in _replays(out)
+            if _why_not_admissible(config, status, pull, outside) is None
+            and not math.isnan(error)}
+
+
 def check_note(config, out: dict) -> str:
     """Why each replay did not pass the design, in words ("" when one passed)."""
     if out["passed_by"]:
         return ""
-    solver = config.solver
     notes = []
-    for name, status, pull, error in (
-            ("open loop", out["resim_status"], out["resim_ground_pull"], out["resim_error"]),
-            ("held on the plan", out["tracked_status"], out["tracked_ground_pull"],
-             max(out["tracked_error"], out["feedback_energy"]))):
-        if status != "ok":
-            notes.append(f"{name}: {status}")
-        elif not pull <= solver.ground_pull_tol:
-            notes.append(f"{name}, it pulls on the ground ({100 * pull:.3g}% of its push)")
-        elif name != "open loop" and not out["torque_outside_envelope"] <= solver.envelope_excess_tol:
-            notes.append(f"{name}, {100 * out['torque_outside_envelope']:.3g}% of its torque "
-                         "lies outside the envelope")
-        else:
-            notes.append(f"{name}, it is {100 * error:.2f}% off")
+    for _, name, status, pull, outside, error in _replays(out):
+        why = _why_not_admissible(config, status, pull, outside)
+        notes.append(f"{name}, {why}" if why else f"{name}, it is {100 * error:.2f}% off")
     return "; ".join(notes)
-
-
-def admissible_errors(config, out: dict) -> dict[str, float]:
-    """The height errors of the replays that may pass a design: a replay counts only if
-    it pulls on the ground (its negative ground force's impulse over its positive one)
-    by at most ``solver.ground_pull_tol`` (pulling on the ground is not a jump) and,
-    held on the plan, puts at most ``solver.envelope_excess_tol`` of its torque impulse
-    outside the motor envelope."""
-    solver = config.solver
-    errors = {}
-    if out["resim_ground_pull"] <= solver.ground_pull_tol:
-        errors["open_loop"] = out["resim_error"]
-    if out["tracked_ground_pull"] <= solver.ground_pull_tol \
-            and out["torque_outside_envelope"] <= solver.envelope_excess_tol:
-        # Both the height and the energy the feedback added must be small.
-        errors["tracked"] = max(out["tracked_error"], out["feedback_energy"])
-    return {name: error for name, error in errors.items() if not math.isnan(error)}

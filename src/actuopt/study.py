@@ -5,6 +5,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+from actuopt.answer import answer_lines
 from actuopt.config import Config, load_config
 from actuopt.errors import ActuoptError
 from actuopt.execution import Backend, make_backend
@@ -107,13 +108,6 @@ STUDIES = [
 ]
 
 
-def answer_lines(sweep: SweepResult) -> list[str]:
-    """The sweep's answer in words (:func:`actuopt.answer.answer_lines`)."""
-    from actuopt.answer import answer_lines as lines
-
-    return lines(sweep.table, sweep.config)
-
-
 def run_default_study(out: Path, figures=True, studies=STUDIES, *,
                       workers=None, scheduler=None, timeout=None, force=False,
                       observer=None) -> str:
@@ -138,7 +132,7 @@ def run_default_study(out: Path, figures=True, studies=STUDIES, *,
                                          backend=backend, timeout=timeout, force=force,
                                          observer=observer)
             found[name] = result
-            lines += [name, *(f"    {line}" for line in answer_lines(result)), ""]
+            lines += [name, *(f"    {line}" for line in answer_lines(result.table, config)), ""]
     finally:
         backend.close()
     lines += _comparison(out, found)

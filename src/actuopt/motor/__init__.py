@@ -11,6 +11,7 @@ from actuopt.motor.envelope import (
     Motor,
     catalog,
     envelope_polygon,
+    envelope_scales,
     envelope_slack,
     max_torque_at_speed,
     motor_from_catalog,
@@ -32,5 +33,5 @@ def __dir__():
 
 
 __all__ = ["ENVELOPES", "LINE_SIDES", "Motor", "catalog", "envelope_polygon",
-           "envelope_slack", "fit_envelope", "max_torque_at_speed", "motor_from_catalog",
+           "envelope_scales", "envelope_slack", "fit_envelope", "max_torque_at_speed", "motor_from_catalog",
            "plot_fit", "read_curve"]

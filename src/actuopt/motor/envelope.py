@@ -123,6 +123,13 @@ def envelope_slack(torque, speed, gear, saturation_torque, free_speed, line_inte
     return slacks
 
 
+def envelope_scales(gear, motor: Motor, count: int) -> list[float]:
+    """The scale of each of ``count`` slacks of :func:`envelope_slack`: the peak torque
+    g*Ts (torque limits), the top speed S/g (speed limits), the line's intercept g*b."""
+    return ([gear * motor.saturation_torque] * 2 + [motor.free_speed / gear] * 2
+            + [gear * motor.line_intercept] * (count - 4))
+
+
 def max_torque_at_speed(speed, gear, motor: Motor, envelope="line"):
     """Largest positive joint torque the envelope allows at joint speed ``speed``."""
     import numpy as np

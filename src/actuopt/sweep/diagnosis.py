@@ -4,13 +4,13 @@ starts, the height that passed its check)."""
 
 from __future__ import annotations
 
-import math
 import time
 
 from actuopt.config import Config
 from actuopt.execution import Backend, Task
 from actuopt.guard import DesignTimeout, deadline, failure_reason
-from actuopt.problem import JumpProblem, diagnose_design, refined_here, refinement_config
+from actuopt.problem import (JumpProblem, diagnose_design, record_refinement, refined_here,
+                             refinement_config, refinement_values)
 from actuopt.result import Flag, JumpResult
 from actuopt.sweep.tasks import prebuild, report_lost, run_tasks
 
@@ -40,11 +40,8 @@ def refine(config: Config, results: dict, keys, timeout=None, backend: Backend |
             if observer is not None:
                 report_lost(done, observer)
             continue
-        for key, height, error, seconds in done.value:
-            diagnosis = results[key].diagnosis
-            diagnosis.refined = True
-            diagnosis.refined_height_m, diagnosis.refined_check_error = height, error
-            results[key].solve_time_s += seconds
+        for key, *values in done.value:
+            record_refinement(results[key], *values)
 
 
 def refine_task(config, jobs, timeout=None, progress=None) -> list:
@@ -60,9 +57,7 @@ def refine_task(config, jobs, timeout=None, progress=None) -> list:
         except (DesignTimeout, Exception) as exc:  # the coarse answer stands, unrefined
             refined = JumpResult.failed(hip, knee, failure_reason(exc),
                                         time.perf_counter() - started)
-        ok = refined.success
-        out.append((key, refined.height_m if ok else math.nan,
-                    refined.check.check_error if ok else math.nan, refined.solve_time_s))
+        out.append((key, *refinement_values(refined)))
     return out
 
 
