@@ -17,6 +17,7 @@ from actuopt.config import load_config
 from actuopt.landing.assess import impact_numbers, land
 from actuopt.landing.impact import katz_input_torque, rigid_impact
 from actuopt.landing.pad import pad_touchdown
+from actuopt.landing.stance import node_fractions
 from actuopt.model import PARAMETERS
 from actuopt.task import JumpTask
 from helpers import actuopt_in_process, assert_one_line_exit_2
@@ -169,6 +170,25 @@ def test_landing_stance_passes_its_resimulation():
     impact = rigid_impact(task.model, pose, 2.5, p[: len(PARAMETERS)])
     np.testing.assert_allclose(out["own"].states[2:, 0], impact["rate_jump"], rtol=1e-6)
     np.testing.assert_allclose(out["own"].states[2:, -1], 0, atol=1e-8)
+
+
+@pytest.mark.parametrize("gear", [6.0, 30.0])
+def test_landing_stance_input_torque_matches_its_joint_accelerations(gear):
+    """The stance's input-gear torque series (what the report plots) against
+    ``u/g − Jr·g·ẇ`` with ẇ differenced from the stance's own joint speeds, and its
+    peak against the program's minimized peak variable (the minimax is active)."""
+    task = _task("mini-cheetah-1dof")
+    p, pose = task.parameters(gear), np.radians([70.0])
+    own = land(task, p, pose, 2.0)["own"]
+    assert own.success
+    t = own.stance_time * node_fractions(own.states.shape[1] - 1)
+    speed = np.array([np.asarray(task.model.joint_speed(x)).ravel() for x in own.states.T]).T
+    accel = np.vstack([np.gradient(row, t) for row in speed])
+    rotor = task.motor.rotor_inertia
+    differenced = own.controls / gear - rotor * gear * accel
+    peak = np.abs(own.input_torque).max()
+    assert peak == pytest.approx(own.peak_input_torque, rel=1e-6)
+    assert np.abs(differenced - own.input_torque)[:, 1:-1].max() < 0.02 * peak
 
 
 def test_impact_numbers_flag_an_overloaded_gearbox():

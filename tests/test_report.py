@@ -13,6 +13,7 @@ import pytest
 
 from actuopt.config import load_config
 from actuopt.errors import ActuoptError
+from actuopt.model import PARAMETERS
 from actuopt.report import write_report
 from actuopt.report.content import answer_sentences, copper_loss, read_sweep_folder
 from actuopt.report.series import SAMPLES, DesignSeries, quantize, read_series, write_series
@@ -20,6 +21,7 @@ from actuopt.report.study import (RUN_MANIFEST, comparison_sentences, read_run_c
                                   study_page_data, write_run_manifest)
 from actuopt.study import write_sweep
 from actuopt.sweep import run_sweep
+from actuopt.task import JumpTask
 from helpers import assert_one_line_exit_2
 
 REPORT_BUDGET_BYTES = 20_000_000
@@ -32,6 +34,17 @@ def sweep_1d(tmp_path_factory):
                                                  "task.max_stance_time=0.5"])
     result = run_sweep(config, [8.0, 10.0, 12.0], workers=1)
     folder = tmp_path_factory.mktemp("seed-1dof")
+    write_sweep(result, folder, figures=False)
+    return folder, result
+
+
+@pytest.fixture(scope="module")
+def sweep_landing_1d(tmp_path_factory):
+    """mini-cheetah-1dof with its landing check, three designs on a coarse mesh: seconds."""
+    config = load_config("mini-cheetah-1dof", overrides=[
+        "task.intervals=24", 'solver.refine="none"', 'solver.starts=["extension"]'])
+    result = run_sweep(config, [6.0, 10.0, 30.0], workers=1)
+    folder = tmp_path_factory.mktemp("mini-cheetah-1dof-landing")
     write_sweep(result, folder, figures=False)
     return folder, result
 
@@ -167,6 +180,37 @@ def test_report_of_a_100x100_grid_stays_under_20_mb(sweep_2d, tmp_path):
     data = json.loads(re.search(r'id="report-data">(.*?)</script>', path.read_text(), re.S).group(1))
     assert data["series"]["designs"] == 10_000 and len(data["table"]["hip_ratio"]) == 10_000
     assert size < REPORT_BUDGET_BYTES, f"{size / 1e6:.1f} MB"
+
+
+def test_series_carry_each_designs_touchdown(sweep_landing_1d):
+    """The pad's peaks and the landing stance, as the report's animation and landing
+    plots read them: against the results' own columns and the leg's kinematics."""
+    folder, result = sweep_landing_1d
+    series = read_series(folder)
+    assert "landing_t" in series.rows and "pad_input_torque_hip" in series.rows
+    task = JumpTask(result.config)
+    stances = 0
+    for index, hip in enumerate(series.hip_ratio):
+        design = result.results[(hip, None)]
+        values, landing = series.values(index), design.landing
+        quantum = 1 / 2047  # of the series' peak
+        assert np.abs(values["pad_input_torque_hip"]).max() == pytest.approx(
+            landing.hip_peak_input_torque_nm, rel=quantum)  # the peak is a sample
+        assert values["pad_force"].max() == pytest.approx(landing.peak_ground_force_n, rel=quantum)
+        if "stance_t" not in landing.series:
+            assert not values["landing_t"].any()
+            continue
+        stances += 1
+        assert values["landing_t"][-1] == pytest.approx(landing.landing_stance_time_s, rel=quantum)
+        assert np.abs(values["landing_input_torque_hip"]).max() == pytest.approx(
+            landing.landing_stance_input_torque_nm, rel=2 * quantum)
+        # Touchdown in the takeoff pose; rest in the stance's last pose.
+        mp = task.parameters(hip)[: len(PARAMETERS)]
+        for node, sample in ((design.trajectory.angles[:, -1], 0), (landing.series["stance_angles"][:, -1], -1)):
+            points = np.asarray(task.model.points(node, 0.0, mp))
+            assert values["landing_hip_y"][sample] == pytest.approx(points[1, 0], abs=1e-3)
+            assert values["landing_foot_x"][sample] == pytest.approx(points[0, 2], abs=1e-3)
+    assert stances >= 2
 
 
 def test_report_of_a_folder_without_results_is_one_line_exit_2(run_cli, tmp_path):
@@ -346,6 +390,51 @@ def test_1d_report_in_chromium(browser, sweep_1d):
 
 
 @pytest.mark.browser
+def test_each_designs_landing_in_chromium(browser, sweep_landing_1d):
+    """Each design's landing: its impact numbers, the pad's and the landing stance's
+    input-gear torques against the failure line, and the animation continued from the
+    flight into the touchdown and the landing stance to rest."""
+    folder, result = sweep_landing_1d
+    page = Page(browser, folder / "report.html")
+    task = JumpTask(result.config)
+    for hip in (6.0, 10.0):
+        design = result.results[(hip, None)]
+        landing = design.landing
+        page.click_design("overview-curve", hip, design.height_m)
+        page.page.wait_for_function(
+            "g => document.getElementById('torque-speed-hip').layout.title.text === `hip, gear ${g}`",
+            arg=f"{hip:g}")
+        lands = "lands its own jump" if landing.landable == 1 else "cannot land its own jump"
+        assert page.page.inner_text("#detail-title").endswith(lands)
+        numbers = page.page.inner_text("#landing-numbers")
+        assert f"{landing.touchdown_speed_mps:.3f} m/s" in numbers
+        assert f"{landing.effective_mass_kg:.3f} / {landing.locked_mass_kg:.3f} kg" in numbers
+        assert f"{landing.hip_peak_input_torque_nm:.3f} N·m" in numbers
+        plots = page.plots()
+        assert plots["landing-pad"] > 0 and plots["landing-stance"] > 0
+        failure = page.page.evaluate(
+            "() => document.getElementById('landing-stance').layout.shapes.map(s => s.y0)")
+        assert sorted(failure)[:1] == [-11.0] and 11.0 in failure
+        # The animation's phases in order, its last frame at rest in the stance's last pose.
+        phases, last = page.page.evaluate("""() => [[...new Set(animation.frames.map(f => f.phase))],
+            animation.frames.at(-1)]""")
+        assert phases == ["stance", "flight", "landing"]
+        assert last["since"] == pytest.approx(landing.landing_stance_time_s, abs=1 / 60)
+        mp = task.parameters(hip)[: len(PARAMETERS)]
+        rest = np.asarray(task.model.points(landing.series["stance_angles"][:, -1], 0.0, mp))
+        assert last["y"][0] == pytest.approx(rest[1, 0], abs=2e-3)
+        assert last["x"][2] == pytest.approx(rest[0, 2], abs=2e-3)
+    # Drag the slider to the end: the label and the landing plot's cursor say where.
+    page.page.evaluate("""() => { const s = document.getElementById('time-slider');
+        s.value = s.max; s.dispatchEvent(new Event('input')); }""")
+    assert "after touchdown" in page.page.inner_text("#time-label")
+    cursor = page.page.evaluate("""() => document.getElementById('landing-stance').layout.shapes
+        .find(s => s.name === 'cursor')""")
+    assert cursor["visible"] and cursor["x0"] > 0
+    assert page.errors == []
+
+
+@pytest.mark.browser
 def test_run_report_in_chromium(browser, run_folder):
     write_report(run_folder)
     page = Page(browser, run_folder / "report.html")
@@ -391,5 +480,6 @@ def test_a_landing_sweep_report_in_chromium(browser, tmp_path):
     loaded = page.page.eval_on_selector_all(
         "img.landing-figure", "images => images.map(i => i.complete && i.naturalWidth > 100)")
     assert len(loaded) == 4 and all(loaded)  # three figures and the animation
-    assert "Landing: touchdown" in page.page.inner_text("#detail-title")
+    assert page.page.inner_text("#detail-title").endswith("land its own jump")
+    assert page.plots()["landing-pad"] > 0
     assert page.errors == []

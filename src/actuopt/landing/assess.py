@@ -75,7 +75,7 @@ def land(task, p, pose, speed) -> dict:
         # Beyond the largest speed it can brake: not landable, no second program.
         own = StanceSolution(False, f"beyond the largest landing speed {most.speed:.4g} m/s",
                              speed, math.nan, most.states * math.nan, most.controls * math.nan,
-                             math.nan, 0.0)
+                             math.nan, 0.0, most.controls * math.nan)
     elif most.success and most.speed > 0:
         scaled = most.states.copy()
         scaled[task.dof:] *= speed / most.speed
@@ -130,5 +130,5 @@ def landing_series(task, pad, own) -> dict:
         intervals = own.states.shape[1] - 1
         series.update(stance_t=own.stance_time * node_fractions(intervals),
                       stance_angles=own.states[: task.dof], stance_rates=own.states[task.dof:],
-                      stance_torque=own.controls)
+                      stance_torque=own.controls, stance_input_torque=own.input_torque)
     return series

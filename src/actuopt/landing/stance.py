@@ -53,6 +53,8 @@ class StanceSolution:
     controls: np.ndarray
     peak_input_torque: float
     solve_time: float
+    # G = tau_m - Jr·g·w' per joint at the nodes [N·m, motor side]; NaN when unsolved.
+    input_torque: np.ndarray | None = None
 
 
 class StanceProgram:
@@ -117,7 +119,7 @@ class StanceProgram:
         opti.subject_to(x[n:, -1] == 0)
         opti.subject_to(accel[:, -1] == 0)
         gear_torque = ca.Function("gear", [xs, us, ps], [input_gear_torque(task, xs, us, ps)])
-        torque = gear_torque.map(self.intervals + 1)(x, u, self.p)
+        torque = self.input_torque = gear_torque.map(self.intervals + 1)(x, u, self.p)
         limit = ca.repmat(self.failure, 1, self.intervals + 1)
         opti.subject_to(ca.vec(ca.repmat(self.peak, n, self.intervals + 1) - torque) >= 0)
         opti.subject_to(ca.vec(ca.repmat(self.peak, n, self.intervals + 1) + torque) >= 0)
@@ -151,12 +153,14 @@ class StanceProgram:
             return StanceSolution(False, status, math.nan, math.nan,
                                   np.full((2 * n, self.intervals + 1), math.nan),
                                   np.full((n, self.intervals + 1), math.nan), math.nan,
-                                  time.perf_counter() - started)
+                                  time.perf_counter() - started,
+                                  np.full((n, self.intervals + 1), math.nan))
         return StanceSolution(bool(stats.get("success", False)), str(stats.get("return_status")),
                               float(value(self.speed)), float(value(self.time)),
                               np.asarray(value(self.states)).reshape(2 * n, -1),
                               np.asarray(value(self.controls)).reshape(n, -1),
-                              float(value(self.peak)), time.perf_counter() - started)
+                              float(value(self.peak)), time.perf_counter() - started,
+                              np.asarray(value(self.input_torque)).reshape(n, -1))
 
 
 def node_fractions(intervals: int) -> np.ndarray:

@@ -266,7 +266,8 @@ function drawDetailSections() {
     element("div", {class: "row"}, ["angles", "speeds", "torques", "force", "power"].map(n => plotDiv(`series-${n}`, true))),
     element("p", {class: "note", id: "power-note", text: `Power: mechanical = joint torque × joint speed (solid); ` +
       `${DATA.power.how} (dashed).`}),
-    element("h3", {text: "The jump: stance from the solution, flight by projectile motion"}),
+    element("h3", {text: "The jump: stance from the solution, flight by projectile motion" +
+      (DATA.landing ? ", then the touchdown and the landing stance to rest" : "")}),
     element("div", {class: "controls"}, [
       element("button", {id: "play", type: "button", text: "Play"}),
       element("input", {id: "time-slider", type: "range", min: "0", max: "0", value: "0", step: "1"}),
@@ -275,7 +276,7 @@ function drawDetailSections() {
         [["0.1", "0.1×"], ["0.25", "0.25×"], ["1", "1×"]].map(([v, t]) => element("option", {value: v, text: t})))]),
     ]),
     plotDiv("animation"),
-  ]);
+  ].concat(DATA.landing ? landingDetails() : []));
   document.getElementById("speed").value = "0.25";
   document.getElementById("play").addEventListener("click", togglePlay);
   document.getElementById("time-slider").addEventListener("input", event => {
@@ -310,6 +311,7 @@ function selectDesign(i) {
   drawTimeSeries(series, gears(i));
   electricalNote(i);
   setupAnimation(series, T.takeoff_velocity_mps[i]);
+  if (DATA.landing) drawDesignLanding(i, series);
 }
 
 // The design's electrical figures (motor side), where the motor has electrical data.
@@ -326,17 +328,92 @@ function electricalNote(i) {
     `${fmt(T.hip_peak_current_a[i])} A (hip, motor side)${heat}.`;
 }
 
-// The design's touchdown (task.landing): impact numbers and whether it lands.
+// The design's touchdown (task.landing), in a word: its numbers are in its landing table.
 function landingText(i) {
   const L = DATA.landing;
   if (!L || T.touchdown_speed_mps[i] === null) return "";
-  const peaks = L.peak_columns.map(c => fmt(T[c][i])).join("/");
-  const limit = L.failure_torque_nm ? ` (limit ${L.failure_torque_nm.join("/")} N·m)` : "";
-  const lands = T.landable[i] === 1 ? "lands its own jump" : "cannot land its own jump";
-  return `. Landing: touchdown ${fmt(T.touchdown_speed_mps[i])} m/s, effective mass ` +
-    `${fmt(T.effective_mass_kg[i])} kg (IMF ${fmt(T.impact_mitigation_factor[i])}), peak input-gear ` +
-    `torque ${peaks} N·m${limit}, pad force ${fmt(T.peak_ground_force_n[i])} N; ${lands}; ` +
-    `brakes falls up to ${fmt(T.max_landing_height_m[i])} m`;
+  return T.landable[i] === 1 ? "; lands its own jump" : "; cannot land its own jump";
+}
+
+// ------------------------------------------------------------------ one design's landing
+
+function hasLandingStance(series) {
+  return Boolean(series.landing_t) && series.landing_t[series.landing_t.length - 1] > 0;
+}
+
+function landingDetails() {
+  return [
+    element("h3", {text: "Landing: the touchdown after this design's own jump"}),
+    element("p", {class: "note", text: "The rigid impact at touchdown (Λ: the foot's effective mass " +
+      "with the rotors free; Λ_L: the leg locked; ξ = 1 − Λ/Λ_L), the foot pad with the motors " +
+      "passive and backdriven (its peak input-gear torque decides gearbox_overload), and the landing " +
+      "stance that brakes the leg to rest inside the motor envelope with the least peak input-gear " +
+      "torque (re-simulated, like the jump). Input-gear torque = motor torque − Jr·g·(joint " +
+      "acceleration), motor side; red dotted: the failure torque."}),
+    element("div", {id: "landing-numbers"}),
+    element("div", {class: "row"}, [plotDiv("landing-pad", true), plotDiv("landing-stance", true)]),
+  ];
+}
+
+function landingRows(i) {
+  const L = DATA.landing, names = joints(DATA.dof);
+  const perJoint = column => names.map(j => fmt(T[`${j}_${column}`][i])).join(" / ");
+  const limit = L.failure_torque_nm ? L.failure_torque_nm.join(" / ") : "not set";
+  const lands = T.landable[i] === 1 ? "yes" : T.landable[i] === 0 ? "no" : "–";
+  return [
+    ["touchdown speed sqrt(2·g·h)", `${fmt(T.touchdown_speed_mps[i])} m/s`],
+    ["effective mass Λ (rotors free) / locked mass Λ_L", `${fmt(T.effective_mass_kg[i])} / ${fmt(T.locked_mass_kg[i])} kg`],
+    ["impact mitigation factor ξ", fmt(T.impact_mitigation_factor[i])],
+    ["impulse Λ·v / energy lost Λ·v²/2", `${fmt(T.impulse_ns[i])} N·s / ${fmt(T.energy_lost_j[i])} J`],
+    ["peak pad force", `${fmt(T.peak_ground_force_n[i], 1)} N`],
+    [`peak input-gear torque on the pad (${names.join(" / ")}, motor side)`, `${perJoint("peak_input_torque_nm")} N·m`],
+    ["failure torque (gearbox.failure_torque) / smallest margin", `${limit} N·m / ${fmt(T.input_torque_margin_nm[i])} N·m`],
+    ["landing stance", `${T.landing_status[i] || "–"}, ${fmt(T.landing_stance_time_s[i])} s to rest, ` +
+      `peak input-gear torque ${fmt(T.landing_stance_input_torque_nm[i])} N·m, check error ${pct(T.landing_check_error[i])} %`],
+    ["lands its own jump (landable)", lands],
+    ["largest fall the landing stance brakes", `${fmt(T.max_landing_height_m[i])} m`],
+  ];
+}
+
+function failureLines(span) {
+  const limits = DATA.landing.failure_torque_nm;
+  if (!limits) return [];
+  return limits.flatMap((limit, j) => [limit, -limit].map(y => ({type: "line", xref: "x", yref: "y",
+    x0: span[0], x1: span[1], y0: y, y1: y, line: {color: "red", width: 1, dash: "dot"},
+    name: `failure ${joints(DATA.dof)[j]}`})));
+}
+
+function drawDesignLanding(i, series) {
+  const holder = document.getElementById("landing-numbers");
+  holder.replaceChildren(tableOf(landingRows(i), null, "facts"));
+  const names = joints(DATA.dof);
+  const layout = (title, xTitle, span) => ({title: {text: title}, margin: {t: 35, b: 40},
+    xaxis: {title: {text: xTitle}}, yaxis: {title: {text: "input-gear torque [N·m, motor side]"}},
+    legend: {orientation: "h", y: -0.45}, shapes: failureLines(span)});
+  const ms = series.pad_t.map(t => 1000 * t);
+  const pad = names.map(j => ({type: "scatter", mode: "lines", name: `${j} input gear`, x: ms,
+    y: series[`pad_input_torque_${j}`], line: {color: STYLE.joints[j]}}));
+  pad.push({type: "scatter", mode: "lines", name: "pad force [N]", x: ms, y: series.pad_force,
+    yaxis: "y2", line: {color: "#333", dash: "dash"}});
+  const padLayout = layout("impact on the pad (motors passive)", "time after touchdown [ms]",
+    [ms[0], ms[ms.length - 1]]);
+  // Both axes symmetric about zero, so that their zeros line up.
+  const torquePeak = 1.1 * Math.max(...(DATA.landing.failure_torque_nm || [0]),
+    ...names.flatMap(j => series[`pad_input_torque_${j}`].map(Math.abs)));
+  const forcePeak = 1.1 * Math.max(...series.pad_force.map(Math.abs)) || 1;
+  padLayout.yaxis.range = [-torquePeak, torquePeak];
+  padLayout.yaxis2 = {title: {text: "pad force [N]"}, overlaying: "y", side: "right", showgrid: false,
+    range: [-forcePeak, forcePeak], zeroline: false};
+  Plotly.react("landing-pad", pad, padLayout, PLOT_CONFIG);
+  if (!hasLandingStance(series)) {
+    Plotly.react("landing-stance", [], {title: {text: `landing stance: no solution (${T.landing_status[i] || "not solved"})`},
+      margin: {t: 35}}, PLOT_CONFIG);
+    return;
+  }
+  const t = series.landing_t;
+  Plotly.react("landing-stance", names.map(j => ({type: "scatter", mode: "lines", name: `${j} input gear`,
+    x: t, y: series[`landing_input_torque_${j}`], line: {color: STYLE.joints[j]}})),
+    layout("landing stance to rest", "time after touchdown [s]", [t[0], t[t.length - 1]]), PLOT_CONFIG);
 }
 
 function drawTorqueSpeed(joint, j, gear, series) {
@@ -403,13 +480,22 @@ function interpolate(times, values, t) {
 }
 
 // Leg points per frame: stance from the stored solution, then the takeoff pose flying
-// as a projectile with the takeoff velocity (as the GIF of the PNG figures does).
+// as a projectile with the takeoff velocity (as the GIF of the PNG figures does), then,
+// where the design lands, the landing stance from touchdown to rest.
 function jumpFrames(series, takeoffVelocity) {
   const stanceEnd = series.t[series.t.length - 1];
   const rise = Math.max(takeoffVelocity || 0, 0);
-  const flightEnd = 2 * rise / GRAVITY;
+  const touchdown = stanceEnd + 2 * rise / GRAVITY;
+  const landingEnd = hasLandingStance(series) ? series.landing_t[series.landing_t.length - 1] : 0;
   const frames = [];
-  for (let t = 0; t <= stanceEnd + flightEnd + 1e-9; t += 1 / FPS) {
+  for (let t = 0; t <= touchdown + landingEnd + 1e-9; t += 1 / FPS) {
+    if (t > touchdown) {
+      const since = t - touchdown;
+      const at = name => interpolate(series.landing_t, series[`landing_${name}`], since);
+      frames.push({t: t, phase: "landing", since: since,
+        x: [0, at("knee_x"), at("foot_x")], y: [at("hip_y"), at("knee_y"), 0]});
+      continue;
+    }
     const s = Math.min(t, stanceEnd);
     const lift = t > stanceEnd ? rise * (t - stanceEnd) - 0.5 * GRAVITY * (t - stanceEnd) ** 2 : 0;
     const at = name => interpolate(series.t, series[name], s);
@@ -448,7 +534,8 @@ function showFrame(index) {
   animation.frame = index;
   Plotly.restyle("animation", {x: [frame.x, [frame.x[0]]], y: [frame.y, [frame.y[0]]]}, [1, 2]);
   document.getElementById("time-slider").value = String(index);
-  document.getElementById("time-label").textContent = `t = ${frame.t.toFixed(3)} s (${frame.phase})`;
+  document.getElementById("time-label").textContent = `t = ${frame.t.toFixed(3)} s (${frame.phase}` +
+    (frame.phase === "landing" ? `, ${frame.since.toFixed(3)} s after touchdown)` : ")");
   if (!animation.playing || performance.now() - cursorDrawn > CURSOR_INTERVAL_MS) drawCursor(frame);
 }
 
@@ -457,6 +544,14 @@ function drawCursor(frame) {
   const cursor = {type: "line", xref: "x", yref: "paper", x0: frame.t, x1: frame.t, y0: 0, y1: 1,
     line: {color: "#999", width: 1}, visible: frame.phase === "stance"};
   for (const id of SERIES_PLOTS) Plotly.relayout(id, {shapes: [cursor]});
+  const landing = document.getElementById("landing-stance");
+  if (landing && landing.data && landing.data.length) {
+    const time = frame.phase === "landing" ? frame.since : 0;
+    const shapes = (landing.layout.shapes || []).filter(shape => shape.name !== "cursor");
+    shapes.push({type: "line", name: "cursor", xref: "x", yref: "paper", x0: time, x1: time, y0: 0, y1: 1,
+      line: {color: "#999", width: 1}, visible: frame.phase === "landing"});
+    Plotly.relayout(landing, {shapes: shapes});
+  }
 }
 
 function step(now) {

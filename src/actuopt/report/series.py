@@ -6,6 +6,11 @@ quantized to 12 bits (stored as int16) with its own scale: 0.05% of the series' 
 finer than a plot shows, and small numbers that pack tightly, so that a 100 x 100 grid
 fits the report's size budget. The report needs only this file, ``results.csv`` and
 ``summary.json``.
+
+A sweep whose designs land (``Config.lands``) stores each design's touchdown too: the
+pad simulation (its force and input-gear torques, with each joint's peak kept as a
+sample) and the landing stance to rest (its leg points for the animation and its
+input-gear torques). A design without a landing stance has its ``landing_t`` all zero.
 """
 
 from __future__ import annotations
@@ -20,14 +25,24 @@ from actuopt.result import design_key
 SAMPLES = 48
 FILE_NAME = "series.npz"
 _FULL_SCALE = 2047  # 12 bits
+POINT_ROWS = ("hip_y", "knee_x", "knee_y", "foot_x")
 
 
-def series_rows(dof: int) -> tuple[str, ...]:
-    """Names of the stored series; leg points are hip, knee and foot in the leg's plane."""
+def series_rows(dof: int, lands: bool = False) -> tuple[str, ...]:
+    """Names of the stored series; leg points are hip, knee and foot in the leg's plane.
+
+    With ``lands``, the touchdown's rows follow: ``pad_*`` (time from touchdown, pad
+    force, input-gear torque per joint) and ``landing_*`` (the landing stance's time, its
+    input-gear torque per joint and its leg points)."""
     joints = ("hip",) if dof == 1 else ("hip", "knee")
     per_joint = tuple(f"{kind}_{joint}" for kind in ("angle", "speed", "torque")
                       for joint in joints)
-    return ("t",) + per_joint + ("ground_force", "hip_y", "knee_x", "knee_y", "foot_x")
+    rows = ("t",) + per_joint + ("ground_force",) + POINT_ROWS
+    if lands:
+        rows += (("pad_t", "pad_force") + tuple(f"pad_input_torque_{j}" for j in joints)
+                 + ("landing_t",) + tuple(f"landing_input_torque_{j}" for j in joints)
+                 + tuple(f"landing_{name}" for name in POINT_ROWS))
+    return rows
 
 
 @dataclass
@@ -71,6 +86,46 @@ def _resample(row: np.ndarray, samples: int) -> np.ndarray:
     return np.interp(sample_positions(len(row), samples), np.arange(len(row)), row)
 
 
+def _resample_keeping(rows: np.ndarray, keep, samples: int) -> np.ndarray:
+    """``rows`` (rows, nodes) at ``samples`` even positions, each index of ``keep`` (a
+    peak the report must show as it is) moved onto the sample nearest to it."""
+    where = sample_positions(rows.shape[1], samples)
+    moved = np.zeros(samples, bool)
+    for index in keep:
+        nearest = np.where(moved, np.inf, np.abs(where - index)).argmin()
+        where[nearest], moved[nearest] = index, True
+    where.sort()
+    return np.vstack([np.interp(where, np.arange(rows.shape[1]), row) for row in rows])
+
+
+def _leg_points(task, angles: np.ndarray, model_parameters) -> list[np.ndarray]:
+    """hip_y, knee_x, knee_y, foot_x at each column of ``angles`` (foot on the ground)."""
+    points = np.array(task.model.points.map(angles.shape[1])(angles, 0.0, model_parameters))
+    return [points[1, 0::3], points[0, 1::3], points[1, 1::3], points[0, 2::3]]
+
+
+def landing_rows(result, task, model_parameters, samples: int = SAMPLES) -> np.ndarray:
+    """The touchdown's rows of one design (``series_rows(dof, True)``'s ``pad_*`` and
+    ``landing_*``): zeros where the design has no pad simulation or landing stance."""
+    dof = task.dof
+    count = (2 + dof) + (1 + dof) + len(POINT_ROWS)
+    rows = np.zeros((count, samples))
+    series = result.landing.series or {}
+    if "pad_t" in series:
+        torque = np.atleast_2d(series["pad_input_torque"])
+        pad = np.vstack([series["pad_t"], series["pad_force"], torque])
+        peaks = [int(np.argmax(np.abs(row))) for row in torque] + [int(np.argmax(pad[1]))]
+        rows[: 2 + dof] = _resample_keeping(pad, peaks, samples)
+    if "stance_t" in series:
+        angles = np.atleast_2d(series["stance_angles"])
+        torque = np.atleast_2d(series.get("stance_input_torque", np.zeros_like(angles)))
+        stance = np.vstack([series["stance_t"], torque])
+        stance = np.vstack([_resample(row, samples) for row in stance])
+        resampled = np.vstack([_resample(row, samples) for row in angles])
+        rows[2 + dof:] = np.vstack([stance] + _leg_points(task, resampled, model_parameters))
+    return rows
+
+
 def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
     """One solved design's series as an array (rows, samples), in ``series_rows`` order."""
     from actuopt.model import PARAMETERS
@@ -82,13 +137,12 @@ def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
     per_joint = [np.atleast_2d(getattr(result.trajectory, key))[j] for key in ("angles", "joint_speed", "torque")
                  for j in range(dof)]
     angles = np.vstack([_resample(row, samples) for row in np.atleast_2d(result.trajectory.angles)])
-    # points(angles, foot height 0, p): columns hip, knee, foot; rows x, y.
-    points = np.array(task.model.points.map(samples)(angles, 0.0, model_parameters))
-    hip_y, knee_x, knee_y, foot_x = (points[1, 0::3], points[0, 1::3], points[1, 1::3],
-                                     points[0, 2::3])
     force = np.interp(t, result.trajectory.ground_force_t, result.trajectory.ground_force)
-    rows = [t] + [_resample(row, samples) for row in per_joint]
-    return np.vstack(rows + [force, hip_y, knee_x, knee_y, foot_x])
+    rows = [t] + [_resample(row, samples) for row in per_joint] + [force]
+    rows += _leg_points(task, angles, model_parameters)
+    if task.config.lands:
+        rows.append(landing_rows(result, task, model_parameters, samples))
+    return np.vstack(rows)
 
 
 def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
@@ -96,7 +150,7 @@ def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
     from actuopt.task import JumpTask
 
     task = JumpTask(sweep.config)
-    rows = series_rows(task.dof)
+    rows = series_rows(task.dof, sweep.config.lands)
     table = sweep.table
     count = len(table)
     scales = np.ones((count, len(rows)), np.float32)
@@ -127,8 +181,6 @@ def read_series(folder: Path) -> DesignSeries | None:
     with np.load(path) as data:
         return DesignSeries(tuple(str(r) for r in data["rows"]), data["hip_ratio"],
                             data["knee_ratio"], data["solved"], data["scales"], data["codes"])
-
-
 
 
 def series_index(series: DesignSeries, hips, knees) -> list[int | None]:

@@ -19,10 +19,10 @@ class Landing:
                                           doc="touchdown speed sqrt(2·g·h) from the design's height")
     effective_mass_kg: float = declared(report=True, unit="kg",
                                         doc="effective mass at the foot, rotors free, Λ = (J H⁻¹ Jᵀ)⁻¹")
-    locked_mass_kg: float = declared(unit="kg", doc="locked mass at the foot (the leg rigid), Λ_L")
+    locked_mass_kg: float = declared(report=True, unit="kg", doc="locked mass at the foot (the leg rigid), Λ_L")
     impact_mitigation_factor: float = declared(report=True, doc="ξ = 1 − Λ/Λ_L")
-    impulse_ns: float = declared(unit="N*s", doc="rigid-impact impulse Λ·v")
-    energy_lost_j: float = declared(unit="J", doc="energy lost in the rigid impact, Λ·v²/2")
+    impulse_ns: float = declared(report=True, unit="N*s", doc="rigid-impact impulse Λ·v")
+    energy_lost_j: float = declared(report=True, unit="J", doc="energy lost in the rigid impact, Λ·v²/2")
     hip_speed_jump_radps: float = declared(unit="rad/s at the joint", doc="hip joint-speed jump Δw")
     knee_speed_jump_radps: float = declared(unit="rad/s at the joint", doc="knee joint-speed jump Δw")
     contact_frequency_hz: float = declared(unit="Hz", doc="the pad's contact frequency sqrt(k/Λ)/2π")
@@ -41,14 +41,14 @@ class Landing:
     landable: float = declared(report=True,
         doc="1 if the design can land its own jump (the gearbox survives the impact and the "
             "landing stance brakes to rest and passes its check), 0 if not")
-    landing_status: str = declared("", doc="the landing stance's solver status, or why it failed")
-    landing_stance_time_s: float = declared(unit="s", doc="the landing stance, touchdown to rest")
-    landing_stance_input_torque_nm: float = declared(unit="N*m at the motor",
+    landing_status: str = declared("", report=True, doc="the landing stance's solver status, or why it failed")
+    landing_stance_time_s: float = declared(report=True, unit="s", doc="the landing stance, touchdown to rest")
+    landing_stance_input_torque_nm: float = declared(report=True, unit="N*m at the motor",
         doc="peak input-gear torque over the landing stance (what it minimizes)")
-    landing_check_error: float = declared(doc="the landing stance's re-simulation error (see docs/landing.md)")
+    landing_check_error: float = declared(report=True, doc="the landing stance's re-simulation error (see docs/landing.md)")
     max_landing_height_m: float = declared(report=True, unit="m",
         doc="largest fall height the landing stance can brake (touchdown speed maximized)")
-    max_landing_check_error: float = declared(doc="re-simulation error of the maximal landing")
+    max_landing_check_error: float = declared(report=True, doc="re-simulation error of the maximal landing")
     landing_time_s: float = declared(unit="s", doc="time spent on the landing (impact, pad, both stances, checks)")
     series: dict | None = declared(None, column=False,
                                    doc="the pad simulation and the landing stance as series")
