@@ -147,7 +147,6 @@ def _synthetic_grid(folder: Path, template: Path, side: int = 100):
     """A side x side sweep folder built from one real design, without solving it."""
     real = read_sweep_folder(template)
     series = real.series
-    shape = series.values(int(np.flatnonzero(series.solved)[0]))
     hips, knees = np.meshgrid(np.linspace(1, 30, side), np.linspace(1, 30, side), indexing="ij")
     count = side * side
     rng = np.random.default_rng(0)
@@ -159,35 +158,50 @@ def _synthetic_grid(folder: Path, template: Path, side: int = 100):
     table.drop(columns=["success"]).to_csv(folder / "results.csv", index=False)
     shutil.copy(template / "summary.json", folder / "summary.json")
     # Each design: the real series, stretched in time and amplitude by its own amounts.
-    rows = np.array([shape[name] for name in series.rows])
-    where = np.linspace(0, 1, SAMPLES)
-    scales, codes = [], []
-    for warp, gain in zip(rng.uniform(0.7, 1.4, count), rng.uniform(0.6, 1.5, count)):
-        stretched = np.array([np.interp(where**warp, where, r) for r in rows]) * gain
-        s, c = quantize(stretched)
-        scales.append(s)
-        codes.append(c)
-    write_series(DesignSeries(series.rows, hips.ravel(), knees.ravel(), np.ones(count, bool),
-                              np.array(scales), np.array(codes)), folder)
+    warps, gains = rng.uniform(0.7, 1.4, count), rng.uniform(0.6, 1.5, count)
+
+    def stretched(block):
+        first = block.values(int(np.flatnonzero(block.solved)[0]))
+        rows = np.array([first[name] for name in block.rows])
+        where = np.linspace(0, 1, rows.shape[1])
+        pairs = [quantize(np.array([np.interp(where**warp, where, r) for r in rows]) * gain)
+                 for warp, gain in zip(warps, gains)]
+        return DesignSeries(block.rows, hips.ravel(), knees.ravel(), np.ones(count, bool),
+                            np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
+
+    grid = stretched(series)
+    if series.touchdown is not None:
+        grid.touchdown = stretched(series.touchdown)
+    write_series(grid, folder)
 
 
-@pytest.mark.slow  # a report of 10,000 designs
-def test_report_of_a_100x100_grid_stays_under_20_mb(sweep_2d, tmp_path):
-    folder, _ = sweep_2d
-    _synthetic_grid(tmp_path, folder)
-    path = write_report(tmp_path)
+@pytest.mark.slow  # a report of 10,000 designs, each with its landing
+def test_report_of_a_100x100_grid_stays_under_20_mb(tmp_path):
+    config = load_config("mini-cheetah-2dof", overrides=[
+        "task.intervals=24", 'solver.refine="none"', 'solver.starts=["extension"]'])
+    template = tmp_path / "template"
+    template.mkdir()
+    write_sweep(run_sweep(config, [9.0], [9.0], workers=1), template, figures=False)
+    assert read_series(template).touchdown is not None
+    folder = tmp_path / "grid"
+    folder.mkdir()
+    _synthetic_grid(folder, template)
+    path = write_report(folder)
     size = path.stat().st_size
     data = json.loads(re.search(r'id="report-data">(.*?)</script>', path.read_text(), re.S).group(1))
     assert data["series"]["designs"] == 10_000 and len(data["table"]["hip_ratio"]) == 10_000
+    assert data["touchdown_series"]["designs"] == 10_000
     assert size < REPORT_BUDGET_BYTES, f"{size / 1e6:.1f} MB"
 
 
-def test_series_carry_each_designs_touchdown(sweep_landing_1d):
+def test_series_carry_each_designs_touchdown(sweep_landing_1d, sweep_1d):
     """The pad's peaks and the landing stance, as the report's animation and landing
     plots read them: against the results' own columns and the leg's kinematics."""
     folder, result = sweep_landing_1d
+    sweep_1d_folder = sweep_1d[0]
     series = read_series(folder)
-    assert "landing_t" in series.rows and "pad_input_torque_hip" in series.rows
+    assert "landing_t" in series.touchdown.rows and "pad_input_torque_hip" in series.touchdown.rows
+    assert "landing_t" not in read_series(sweep_1d_folder).rows  # a sweep that does not land
     task = JumpTask(result.config)
     stances = 0
     for index, hip in enumerate(series.hip_ratio):

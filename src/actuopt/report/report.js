@@ -746,7 +746,8 @@ async function start() {
     drawLanding();
     drawDetailSections();
     drawParameters(DATA.facts);
-    designSeries = await decodeSeries(DATA.series);
+    const jump = await decodeSeries(DATA.series), touchdown = await decodeSeries(DATA.touchdown_series);
+    designSeries = jump && touchdown ? index => Object.assign(jump(index), touchdown(index)) : jump;
     if (DATA.best !== null) selectDesign(DATA.best);
   }
   document.body.dataset.ready = "true";  // for tests and screenshots

@@ -7,10 +7,12 @@ finer than a plot shows, and small numbers that pack tightly, so that a 100 x 10
 fits the report's size budget. The report needs only this file, ``results.csv`` and
 ``summary.json``.
 
-A sweep whose designs land (``Config.lands``) stores each design's touchdown too: the
-pad simulation (its force and input-gear torques, with each joint's peak kept as a
-sample) and the landing stance to rest (its leg points for the animation and its
-input-gear torques). A design without a landing stance has its ``landing_t`` all zero.
+A sweep whose designs land (``Config.lands``) stores each design's touchdown too, as a
+second, shorter block (``TOUCHDOWN_SAMPLES`` per series, so that a 100 x 100 grid that
+lands still fits the budget): the pad simulation (its force and input-gear torques,
+with each joint's peak kept as a sample) and the landing stance to rest (its leg points
+for the animation and its input-gear torques). A design without a landing stance has
+its ``landing_t`` all zero.
 """
 
 from __future__ import annotations
@@ -23,26 +25,31 @@ import numpy as np
 from actuopt.result import design_key
 
 SAMPLES = 48
+TOUCHDOWN_SAMPLES = 24
 FILE_NAME = "series.npz"
 _FULL_SCALE = 2047  # 12 bits
 POINT_ROWS = ("hip_y", "knee_x", "knee_y", "foot_x")
 
 
-def series_rows(dof: int, lands: bool = False) -> tuple[str, ...]:
-    """Names of the stored series; leg points are hip, knee and foot in the leg's plane.
-
-    With ``lands``, the touchdown's rows follow: ``pad_*`` (time from touchdown, pad
-    force, input-gear torque per joint) and ``landing_*`` (the landing stance's time, its
-    input-gear torque per joint and its leg points)."""
-    joints = ("hip",) if dof == 1 else ("hip", "knee")
+def series_rows(dof: int) -> tuple[str, ...]:
+    """Names of the stored series; leg points are hip, knee and foot in the leg's plane."""
     per_joint = tuple(f"{kind}_{joint}" for kind in ("angle", "speed", "torque")
-                      for joint in joints)
-    rows = ("t",) + per_joint + ("ground_force",) + POINT_ROWS
-    if lands:
-        rows += (("pad_t", "pad_force") + tuple(f"pad_input_torque_{j}" for j in joints)
-                 + ("landing_t",) + tuple(f"landing_input_torque_{j}" for j in joints)
-                 + tuple(f"landing_{name}" for name in POINT_ROWS))
-    return rows
+                      for joint in _joints(dof))
+    return ("t",) + per_joint + ("ground_force",) + POINT_ROWS
+
+
+def touchdown_rows(dof: int) -> tuple[str, ...]:
+    """Names of the touchdown's series: ``pad_*`` (time from touchdown, pad force,
+    input-gear torque per joint) and ``landing_*`` (the landing stance's time, its
+    input-gear torque per joint and its leg points)."""
+    joints = _joints(dof)
+    return (("pad_t", "pad_force") + tuple(f"pad_input_torque_{j}" for j in joints)
+            + ("landing_t",) + tuple(f"landing_input_torque_{j}" for j in joints)
+            + tuple(f"landing_{name}" for name in POINT_ROWS))
+
+
+def _joints(dof: int) -> tuple[str, ...]:
+    return ("hip",) if dof == 1 else ("hip", "knee")
 
 
 @dataclass
@@ -55,11 +62,15 @@ class DesignSeries:
     solved: np.ndarray  # (designs,) bool: unsolved designs have no series
     scales: np.ndarray  # (designs, rows) float32: value = code * scale
     codes: np.ndarray  # (designs, rows, samples) int16
+    touchdown: "DesignSeries | None" = None  # the same designs' touchdown, where they land
 
     def values(self, index: int) -> dict[str, np.ndarray]:
-        """One design's series, decoded."""
+        """One design's series (and its touchdown's), decoded."""
         decoded = self.codes[index].astype(float) * self.scales[index][:, None]
-        return dict(zip(self.rows, decoded))
+        values = dict(zip(self.rows, decoded))
+        if self.touchdown is not None:
+            values.update(self.touchdown.values(index))
+        return values
 
 
 def quantize(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -104,10 +115,13 @@ def _leg_points(task, angles: np.ndarray, model_parameters) -> list[np.ndarray]:
     return [points[1, 0::3], points[0, 1::3], points[1, 1::3], points[0, 2::3]]
 
 
-def landing_rows(result, task, model_parameters, samples: int = SAMPLES) -> np.ndarray:
-    """The touchdown's rows of one design (``series_rows(dof, True)``'s ``pad_*`` and
-    ``landing_*``): zeros where the design has no pad simulation or landing stance."""
+def design_touchdown_rows(result, task, samples: int = TOUCHDOWN_SAMPLES) -> np.ndarray:
+    """One design's touchdown as an array (rows, samples), in ``touchdown_rows`` order:
+    zeros where the design has no pad simulation or landing stance."""
+    from actuopt.model import PARAMETERS
+
     dof = task.dof
+    model_parameters = task.parameters(*result.ratios)[: len(PARAMETERS)]
     count = (2 + dof) + (1 + dof) + len(POINT_ROWS)
     rows = np.zeros((count, samples))
     series = result.landing.series or {}
@@ -119,10 +133,10 @@ def landing_rows(result, task, model_parameters, samples: int = SAMPLES) -> np.n
     if "stance_t" in series:
         angles = np.atleast_2d(series["stance_angles"])
         torque = np.atleast_2d(series.get("stance_input_torque", np.zeros_like(angles)))
-        stance = np.vstack([series["stance_t"], torque])
-        stance = np.vstack([_resample(row, samples) for row in stance])
-        resampled = np.vstack([_resample(row, samples) for row in angles])
-        rows[2 + dof:] = np.vstack([stance] + _leg_points(task, resampled, model_parameters))
+        peaks = [int(np.argmax(np.abs(row))) for row in torque]
+        stance = _resample_keeping(np.vstack([series["stance_t"], torque, angles]), peaks, samples)
+        rows[2 + dof:] = np.vstack([stance[: 1 + dof]]
+                                   + _leg_points(task, stance[1 + dof:], model_parameters))
     return rows
 
 
@@ -140,37 +154,46 @@ def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
     force = np.interp(t, result.trajectory.ground_force_t, result.trajectory.ground_force)
     rows = [t] + [_resample(row, samples) for row in per_joint] + [force]
     rows += _leg_points(task, angles, model_parameters)
-    if task.config.lands:
-        rows.append(landing_rows(result, task, model_parameters, samples))
     return np.vstack(rows)
 
 
 def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
-    """The compact series of every design of a :class:`~actuopt.sweep.SweepResult`."""
+    """The compact series of every design of a :class:`~actuopt.sweep.SweepResult`
+    (with their touchdown where the designs land)."""
     from actuopt.task import JumpTask
 
     task = JumpTask(sweep.config)
-    rows = series_rows(task.dof, sweep.config.lands)
     table = sweep.table
-    count = len(table)
-    scales = np.ones((count, len(rows)), np.float32)
-    codes = np.zeros((count, len(rows), samples), np.int16)
-    solved = np.zeros(count, bool)
     by_ratios = {design_key(r.hip_ratio, r.knee_ratio): r for r in sweep.results.values()}
-    for i, (hip, knee) in enumerate(zip(table["hip_ratio"], table["knee_ratio"])):
-        result = by_ratios.get(design_key(hip, knee))
-        if result is None or not result.success:
-            continue
-        scales[i], codes[i] = quantize(design_rows(result, task, samples))
-        solved[i] = True
-    return DesignSeries(rows, table["hip_ratio"].to_numpy(float),
-                        table["knee_ratio"].to_numpy(float), solved, scales, codes)
+    designs = [by_ratios.get(design_key(hip, knee))
+               for hip, knee in zip(table["hip_ratio"], table["knee_ratio"])]
+    solved = np.array([r is not None and r.success for r in designs], bool)
+    hips, knees = table["hip_ratio"].to_numpy(float), table["knee_ratio"].to_numpy(float)
+
+    def block(rows, samples, rows_of):
+        scales = np.ones((len(designs), len(rows)), np.float32)
+        codes = np.zeros((len(designs), len(rows), samples), np.int16)
+        for i in np.flatnonzero(solved):
+            scales[i], codes[i] = quantize(rows_of(designs[i], task, samples))
+        return DesignSeries(rows, hips, knees, solved, scales, codes)
+
+    series = block(series_rows(task.dof), samples, design_rows)
+    if sweep.config.lands:
+        series.touchdown = block(touchdown_rows(task.dof), TOUCHDOWN_SAMPLES,
+                                 design_touchdown_rows)
+    return series
+
+
+def _arrays(series: DesignSeries, prefix: str = "") -> dict:
+    return {f"{prefix}rows": np.array(series.rows), f"{prefix}scales": series.scales,
+            f"{prefix}codes": series.codes}
 
 
 def write_series(series: DesignSeries, folder: Path):
-    np.savez_compressed(Path(folder) / FILE_NAME, rows=np.array(series.rows),
-                        hip_ratio=series.hip_ratio, knee_ratio=series.knee_ratio,
-                        solved=series.solved, scales=series.scales, codes=series.codes)
+    touchdown = {} if series.touchdown is None else _arrays(series.touchdown, "touchdown_")
+    np.savez_compressed(Path(folder) / FILE_NAME, hip_ratio=series.hip_ratio,
+                        knee_ratio=series.knee_ratio, solved=series.solved,
+                        **_arrays(series), **touchdown)
 
 
 def read_series(folder: Path) -> DesignSeries | None:
@@ -179,8 +202,15 @@ def read_series(folder: Path) -> DesignSeries | None:
     if not path.exists():
         return None
     with np.load(path) as data:
-        return DesignSeries(tuple(str(r) for r in data["rows"]), data["hip_ratio"],
-                            data["knee_ratio"], data["solved"], data["scales"], data["codes"])
+        def block(prefix=""):
+            return DesignSeries(tuple(str(r) for r in data[f"{prefix}rows"]), data["hip_ratio"],
+                                data["knee_ratio"], data["solved"], data[f"{prefix}scales"],
+                                data[f"{prefix}codes"])
+
+        series = block()
+        if "touchdown_rows" in data:
+            series.touchdown = block("touchdown_")
+    return series
 
 
 def series_index(series: DesignSeries, hips, knees) -> list[int | None]:
