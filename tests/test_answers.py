@@ -189,7 +189,7 @@ def test_a_consistent_plan_keeps_the_ground_and_the_envelope(physical_plan):
 
 
 def test_an_optimum_says_whether_it_lands_its_own_jump():
-    from actuopt.answer_run import landing_clause
+    from actuopt.landing.answer import landing_clause
 
     landing = {"landable": 1.0, "max_landing_height_m": 0.8566,
                "peak_input_torque_nm": [2.43, 7.83], "failure_torque_nm": [11.0, 11.0]}
@@ -199,4 +199,6 @@ def test_an_optimum_says_whether_it_lands_its_own_jump():
         "0.857 m)")
     assert landing_clause({"landing": {**landing, "landable": 0.0}}).startswith(
         "; it cannot land its own jump (for the survivable optimum: optimize with")
+    assert landing_clause({"landing": {**landing, "landable": 0.0, "mode": "constrain"}}).startswith(
+        "; it cannot land its own jump, even with the landing constrained (peak")
     assert landing_clause({"landing": None}) == "" == landing_clause({})

@@ -1,6 +1,7 @@
 """actuopt optimize: the optimal ratios from one program with free ratios, against an
 exact answer, against the presets' grids, its sensitivity, and its bad input."""
 
+import html
 import json
 import math
 
@@ -136,6 +137,24 @@ def test_optimize_folder_and_answer_first(tmp_path, capsys):
     assert solution["hip_ratio"] == pytest.approx(record["hip_ratio"])
     assert solution["height_m"] == pytest.approx(record["height_m"])
     assert (out / "report.html").read_text().count(f"{record['hip_ratio']:.3f}") >= 2
+
+
+@pytest.mark.slow  # with its figures (about 4 s)
+def test_an_optimum_that_lands_says_so_first_and_in_its_report(tmp_path, capsys):
+    """task.landing = "check" (the physical presets): the optimum's own landing, in the
+    answer's second line and the report, as solution.json's landing block has it."""
+    out = tmp_path / "opt"
+    status, stdout, _ = actuopt_in_process(
+        capsys, "optimize", "--preset", "mini-cheetah-1dof", "--set", TINY_INTERVALS,
+        "--hip", "6:16", "--out", out, "--quiet", "--workers", "1")
+    assert status == 0
+    landing = json.loads((out / "solution.json").read_text())["landing"]
+    line = stdout.splitlines()[1]
+    verdict = "it lands its own jump" if landing["landable"] else "it cannot land its own jump"
+    assert line.startswith(f"landing: {verdict}")
+    assert f"peak input-gear torque {landing['peak_input_torque_nm'][0]:.3g} N·m of the 11 N·m limit" in line
+    report = (out / "report.html").read_text()
+    assert html.escape(line) in report and "the optimum's touchdown" in report
 
 
 @pytest.mark.parametrize("args, message", [

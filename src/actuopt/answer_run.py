@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from actuopt.answer import ACCURATE_SEED
+from actuopt.landing.answer import landing_clause, optimum_landing
 
 # A counterpart solved accurately, by the name of an optimum of the paper's formulation.
 ACCURATE_COUNTERPART = {"seed-1dof": "seed-1dof-accurate"}
@@ -61,39 +62,8 @@ def optimum_record(name: str, config, optimum, hip_bounds, knee_bounds) -> dict:
         # the heights of every re-solve along the ratio.
         "region_map": _plain(getattr(optimum, "region_map", None)),
         "curve": _plain(getattr(optimum, "curve", None)),
-        "landing": _landing(config, getattr(optimum, "result", None)),
+        "landing": optimum_landing(config, getattr(optimum, "result", None)),
     }
-
-
-def _landing(config, result) -> dict | None:
-    """The optimum's own landing (``task.landing``), or None without one."""
-    if result is None or not config.lands or not result.success:
-        return None
-    landing, joints = result.landing, ("hip", "knee")[: config.leg.dof]
-    failure = config.gearbox.values("failure_torque", config.leg.dof)
-    return {"landable": _number(landing.landable),
-            "max_landing_height_m": _number(landing.max_landing_height_m),
-            "peak_input_torque_nm": [_number(getattr(landing, f"{j}_peak_input_torque_nm"))
-                                     for j in joints],
-            "failure_torque_nm": None if failure is None else list(failure)}
-
-
-def landing_clause(record: dict) -> str:
-    """Whether an optimum lands its own jump, in words ("" without a landing)."""
-    landing = record.get("landing")
-    if not landing or landing["landable"] is None:
-        return ""
-    peaks = "/".join(f"{v:.3g}" for v in landing["peak_input_torque_nm"] if v is not None)
-    limit = ("" if not landing["failure_torque_nm"] else
-             f" of the {'/'.join(f'{v:g}' for v in sorted(set(landing['failure_torque_nm'])))} "
-             "N·m limit")
-    brakes = landing["max_landing_height_m"]
-    brakes = "" if brakes is None else f"; its landing stance brakes falls up to {brakes:.3f} m"
-    verdict = ("it lands its own jump, so it is the survivable optimum too"
-               if landing["landable"] == 1 else
-               "it cannot land its own jump (for the survivable optimum: optimize with "
-               "--set task.landing='\"constrain\"')")
-    return f"; {verdict} (peak input-gear torque {peaks} N·m{limit}{brakes})"
 
 
 def _plain(value):

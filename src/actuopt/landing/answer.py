@@ -1,7 +1,10 @@
-"""The landing's part of a sweep's answer, in words: the best survivable design and
-what surviving costs in height (read from a table with the columns of results.csv)."""
+"""The landing's part of an answer, in words: a sweep's best survivable design and what
+surviving costs in height (read from a table with the columns of results.csv), and
+whether an optimum (``actuopt optimize``, ``actuopt run``) lands its own jump."""
 
 from __future__ import annotations
+
+import math
 
 SURVIVES = ("lands its own jump: the input gears survive the touchdown on the pad and the "
             "landing stance brakes to rest, checked by re-simulation")
@@ -64,3 +67,44 @@ def design_landing_line(result, config) -> str:
             f"{landing.impact_mitigation_factor:.3f}), peak input-gear torque {peaks} N·m "
             f"({limit}), peak pad force {landing.peak_ground_force_n:.0f} N; {verdict}; the "
             f"landing stance brakes falls up to {landing.max_landing_height_m:.3f} m")
+
+
+def optimum_landing(config, result) -> dict | None:
+    """An optimum's own landing (``task.landing``) as plain numbers, or None without one."""
+    if result is None or not config.lands or not result.success:
+        return None
+    landing, joints = result.landing, ("hip", "knee")[: config.leg.dof]
+    failure = config.gearbox.values("failure_torque", config.leg.dof)
+    return {"mode": config.task.landing, "landable": _number(landing.landable),
+            "max_landing_height_m": _number(landing.max_landing_height_m),
+            "peak_input_torque_nm": [_number(getattr(landing, f"{j}_peak_input_torque_nm"))
+                                     for j in joints],
+            "failure_torque_nm": None if failure is None else list(failure)}
+
+
+def landing_clause(record: dict) -> str:
+    """Whether an optimum lands its own jump, in words ("" without a landing)."""
+    landing = record.get("landing")
+    if not landing or landing["landable"] is None:
+        return ""
+    peaks = "/".join(f"{v:.3g}" for v in landing["peak_input_torque_nm"] if v is not None)
+    limit = ("" if not landing["failure_torque_nm"] else
+             f" of the {'/'.join(f'{v:g}' for v in sorted(set(landing['failure_torque_nm'])))} "
+             "N·m limit")
+    brakes = landing["max_landing_height_m"]
+    brakes = "" if brakes is None else f"; its landing stance brakes falls up to {brakes:.3f} m"
+    if landing["landable"] == 1:
+        verdict = "it lands its own jump, so it is the survivable optimum too"
+    elif landing.get("mode") == "constrain":
+        verdict = "it cannot land its own jump, even with the landing constrained"
+    else:
+        verdict = ("it cannot land its own jump (for the survivable optimum: optimize with "
+                   "--set task.landing='\"constrain\"')")
+    return f"; {verdict} (peak input-gear torque {peaks} N·m{limit}{brakes})"
+
+
+def _number(value):
+    if value is None:
+        return None
+    value = float(value)
+    return value if math.isfinite(value) else None

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 from actuopt.errors import ActuoptError
+from actuopt.landing.answer import landing_clause, optimum_landing
 from actuopt.optimize.record import Optimum, write_optimum
 
 # What an optimize folder holds (written whole, by output.staged_output).
@@ -31,8 +32,9 @@ def _span(pair) -> str:
     return f"{pair[0]:.2f}-{pair[1]:.2f}"
 
 
-def answer_lines(optimum: Optimum, accuracy: float = 0.01) -> list[str]:
-    """The answer first: the optimal ratios and height, the check, the 1% region."""
+def answer_lines(optimum: Optimum, accuracy: float = 0.01, config=None) -> list[str]:
+    """The answer first: the optimal ratios and height, the check, whether it lands
+    (``config`` with ``task.landing``), the 1% region."""
     ratios = f"hip {optimum.hip_ratio:.3f}" + (
         f", knee {optimum.knee_ratio:.3f}" if optimum.knee_ratio is not None else "")
     if optimum.checked:
@@ -43,6 +45,9 @@ def answer_lines(optimum: Optimum, accuracy: float = 0.01) -> list[str]:
         verdict = f"FAILED the check ({note or 'check error ' + f'{optimum.check_error:.3g}'})"
     design = "".join(f", {k} {v:.4f} m" for k, v in optimum.design.items())
     lines = [f"optimum: {ratios}{design}: height {optimum.height_m:.4f} m, {verdict}"]
+    landing = landing_clause({"landing": optimum_landing(config, optimum.result)}) if config else ""
+    if landing:
+        lines.append("landing: " + landing.removeprefix("; "))
     region = optimum.one_percent_region
     text = f"hip {_span(region['hip'])}"
     if region.get("knee") is not None:
@@ -89,7 +94,7 @@ def write_optimize_folder(optimum: Optimum, config, folder: Path, figures=True):
         from actuopt.optimize.figures import optimum_figures
         optimum_figures(optimum, folder / "figures")
     from actuopt.report.optimum import write_optimum_report
-    write_optimum_report(folder, answer_lines(optimum, config.solver.accuracy))
+    write_optimum_report(folder, answer_lines(optimum, config.solver.accuracy, config))
 
 
 def run_optimize(config, hip: str, knee: str | None, design: str | None, from_dir, out: Path,
@@ -124,4 +129,4 @@ def run_optimize(config, hip: str, knee: str | None, design: str | None, from_di
             write_optimize_folder(optimum, config, stage, figures)
     finally:
         observer.close()
-    return optimum, answer_lines(optimum, config.solver.accuracy)
+    return optimum, answer_lines(optimum, config.solver.accuracy, config)

@@ -43,10 +43,14 @@ def optimum_section(folder: Path, lines: list[str] | None = None) -> str:
               for i, line in enumerate(lines)]
     parts.append("<table>" + "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>"
                                      for k, v in rows) + "</table>")
-    figure = folder / "figures" / "optimum.png"
-    if figure.is_file():
-        data = base64.b64encode(figure.read_bytes()).decode("ascii")
-        parts.append(f"<img alt='optimum and its 1% region' src='data:image/png;base64,{data}'>")
+    for name, title in (("optimum.png", "optimum and its 1% region"),
+                        ("landing.png", "the optimum's touchdown: the pad, then the landing "
+                                        "stance to rest")):
+        figure = folder / "figures" / name
+        if figure.is_file():
+            data = base64.b64encode(figure.read_bytes()).decode("ascii")
+            parts.append(f"<figure><img alt='{title}' src='data:image/png;base64,{data}'>"
+                         f"<figcaption>{html.escape(title)}</figcaption></figure>")
     parts.append("</section>")
     return "\n".join(parts)
 
