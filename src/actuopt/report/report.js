@@ -387,6 +387,13 @@ function drawDesignLanding(i, series) {
   const holder = document.getElementById("landing-numbers");
   holder.replaceChildren(tableOf(landingRows(i), null, "facts"));
   const names = joints(DATA.dof);
+  if (!(series.pad_t && series.pad_t[series.pad_t.length - 1] > 0)) {  // the landing raised
+    for (const id of ["landing-pad", "landing-stance"]) {
+      Plotly.react(id, [], {title: {text: `no landing: ${T.landing_status[i] || "not assessed"}`},
+        margin: {t: 35}}, PLOT_CONFIG);
+    }
+    return;
+  }
   const layout = (title, xTitle, span) => ({title: {text: title}, margin: {t: 35, b: 40},
     xaxis: {title: {text: xTitle}}, yaxis: {title: {text: "input-gear torque [N·m, motor side]"}},
     legend: {orientation: "h", y: -0.45}, shapes: failureLines(span)});
