@@ -368,8 +368,10 @@ function landingRows(i) {
     ["peak pad force", `${fmt(T.peak_ground_force_n[i], 1)} N`],
     [`peak input-gear torque on the pad (${names.join(" / ")}, motor side)`, `${perJoint("peak_input_torque_nm")} N·m`],
     ["failure torque (gearbox.failure_torque) / smallest margin", `${limit} N·m / ${fmt(T.input_torque_margin_nm[i])} N·m`],
-    ["landing stance", `${T.landing_status[i] || "–"}, ${fmt(T.landing_stance_time_s[i])} s to rest, ` +
-      `peak input-gear torque ${fmt(T.landing_stance_input_torque_nm[i])} N·m, check error ${pct(T.landing_check_error[i])} %`],
+    ["landing stance", Number.isFinite(T.landing_stance_time_s[i])
+      ? `${T.landing_status[i]}, ${fmt(T.landing_stance_time_s[i])} s to rest, peak input-gear torque ` +
+        `${fmt(T.landing_stance_input_torque_nm[i])} N·m, check error ${pct(T.landing_check_error[i])} %`
+      : (T.landing_status[i] || "not solved")],
     ["lands its own jump (landable)", lands],
     ["largest fall the landing stance brakes", `${fmt(T.max_landing_height_m[i])} m`],
   ];
@@ -383,19 +385,23 @@ function failureLines(span) {
     name: `failure ${joints(DATA.dof)[j]}`})));
 }
 
+function emptyPlot(id, title) {
+  Plotly.react(id, [], {title: {text: title}, margin: {t: 35}, xaxis: {visible: false},
+    yaxis: {visible: false}}, PLOT_CONFIG);
+}
+
 function drawDesignLanding(i, series) {
   const holder = document.getElementById("landing-numbers");
   holder.replaceChildren(tableOf(landingRows(i), null, "facts"));
   const names = joints(DATA.dof);
   if (!(series.pad_t && series.pad_t[series.pad_t.length - 1] > 0)) {  // the landing raised
     for (const id of ["landing-pad", "landing-stance"]) {
-      Plotly.react(id, [], {title: {text: `no landing: ${T.landing_status[i] || "not assessed"}`},
-        margin: {t: 35}}, PLOT_CONFIG);
+      emptyPlot(id, `no landing: ${T.landing_status[i] || "not assessed"}`);
     }
     return;
   }
   const layout = (title, xTitle, span) => ({title: {text: title}, margin: {t: 35, b: 40},
-    xaxis: {title: {text: xTitle}}, yaxis: {title: {text: "input-gear torque [N·m, motor side]"}},
+    xaxis: {title: {text: xTitle}}, yaxis: {title: {text: "input gear [N·m, motor side]"}},
     legend: {orientation: "h", y: -0.45}, shapes: failureLines(span)});
   const ms = series.pad_t.map(t => 1000 * t);
   const pad = names.map(j => ({type: "scatter", mode: "lines", name: `${j} input gear`, x: ms,
@@ -413,8 +419,7 @@ function drawDesignLanding(i, series) {
     range: [-forcePeak, forcePeak], zeroline: false};
   Plotly.react("landing-pad", pad, padLayout, PLOT_CONFIG);
   if (!hasLandingStance(series)) {
-    Plotly.react("landing-stance", [], {title: {text: `landing stance: no solution (${T.landing_status[i] || "not solved"})`},
-      margin: {t: 35}}, PLOT_CONFIG);
+    emptyPlot("landing-stance", `landing stance: no solution (${T.landing_status[i] || "not solved"})`);
     return;
   }
   const t = series.landing_t;
