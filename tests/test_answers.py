@@ -201,4 +201,6 @@ def test_an_optimum_says_whether_it_lands_its_own_jump():
         "; it cannot land its own jump (for the survivable optimum: optimize with")
     assert landing_clause({"landing": {**landing, "landable": 0.0, "mode": "constrain"}}).startswith(
         "; it cannot land its own jump, even with the landing constrained (peak")
+    assert landing_clause({"landing": {**landing, "landable": None, "status": "failed: singular"}}) == (
+        "; its landing was not assessed (failed: singular)")
     assert landing_clause({"landing": None}) == "" == landing_clause({})

@@ -1,5 +1,6 @@
 """The HTML report: its contents, its size, and its behaviour in a real browser."""
 
+import copy
 import json
 import os
 import re
@@ -16,7 +17,8 @@ from actuopt.errors import ActuoptError
 from actuopt.model import PARAMETERS
 from actuopt.report import write_report
 from actuopt.report.content import answer_sentences, copper_loss, read_sweep_folder
-from actuopt.report.series import SAMPLES, DesignSeries, quantize, read_series, write_series
+from actuopt.report.series import (SAMPLES, DesignSeries, design_touchdown_rows, quantize,
+                                   read_series, write_series)
 from actuopt.report.study import (RUN_MANIFEST, comparison_sentences, read_run_comparisons,
                                   study_page_data, write_run_manifest)
 from actuopt.study import write_sweep
@@ -201,7 +203,7 @@ def test_series_carry_each_designs_touchdown(sweep_landing_1d, sweep_1d):
     sweep_1d_folder = sweep_1d[0]
     series = read_series(folder)
     assert "landing_t" in series.touchdown.rows and "pad_input_torque_hip" in series.touchdown.rows
-    assert "landing_t" not in read_series(sweep_1d_folder).rows  # a sweep that does not land
+    assert read_series(sweep_1d_folder).touchdown is None  # a sweep that does not land
     task = JumpTask(result.config)
     stances = 0
     for index, hip in enumerate(series.hip_ratio):
@@ -215,6 +217,12 @@ def test_series_carry_each_designs_touchdown(sweep_landing_1d, sweep_1d):
             assert not values["landing_t"].any()
             continue
         stances += 1
+        # A result stored before the stance kept its input-gear torque gets it recomputed.
+        older = copy.deepcopy(design)
+        del older.landing.series["stance_input_torque"]
+        np.testing.assert_allclose(design_touchdown_rows(older, task),
+                                   design_touchdown_rows(design, task), rtol=1e-9, atol=1e-9)
+        assert values["landing_t"][0] == 0.0
         assert values["landing_t"][-1] == pytest.approx(landing.landing_stance_time_s, rel=quantum)
         assert np.abs(values["landing_input_torque_hip"]).max() == pytest.approx(
             landing.landing_stance_input_torque_nm, rel=2 * quantum)
@@ -446,6 +454,41 @@ def test_each_designs_landing_in_chromium(browser, sweep_landing_1d):
         .find(s => s.name === 'cursor')""")
     assert cursor["visible"] and cursor["x0"] > 0
     assert page.errors == []
+
+
+@pytest.mark.browser
+def test_a_design_without_its_landing_stance_and_an_older_folder_in_chromium(
+        browser, sweep_landing_1d, tmp_path):
+    """The page says why a landing is not drawn: the best design's stance removed (as for
+    a design beyond its largest landing speed), or a folder whose series.npz predates the
+    touchdown block (the animation then stops at the end of the flight)."""
+    folder, _ = sweep_landing_1d
+    for case in ("no stance", "older folder"):
+        copy_folder = tmp_path / case.replace(" ", "-")
+        shutil.copytree(folder, copy_folder, ignore=shutil.ignore_patterns("report.html"))
+        series = read_series(copy_folder)
+        table = pd.read_csv(copy_folder / "results.csv")
+        best = int(table["checked_height_m"].idxmax())
+        if case == "no stance":
+            landing_rows = [r for r, name in enumerate(series.touchdown.rows) if name.startswith("landing_")]
+            series.touchdown.codes[best, landing_rows] = 0
+            table.loc[best, "landing_status"] = "beyond the largest landing speed 2 m/s"
+            table.to_csv(copy_folder / "results.csv", index=False)
+        else:
+            series.touchdown = None
+        write_series(series, copy_folder)
+        write_report(copy_folder)
+        page = Page(browser, copy_folder / "report.html")
+        title = page.page.evaluate("() => document.getElementById('landing-stance').layout.title.text")
+        phases = page.page.evaluate("() => [...new Set(animation.frames.map(f => f.phase))]")
+        assert phases == ["stance", "flight"], case
+        if case == "no stance":
+            assert title == "landing stance: no solution (beyond the largest landing speed 2 m/s)"
+            assert page.plots()["landing-pad"] > 0
+        else:
+            assert title.startswith("no touchdown series in this folder (written by an older actuopt")
+            assert "then the touchdown" not in page.page.inner_text("#report")
+        assert page.errors == []
 
 
 @pytest.mark.browser

@@ -75,7 +75,8 @@ def optimum_landing(config, result) -> dict | None:
         return None
     landing, joints = result.landing, ("hip", "knee")[: config.leg.dof]
     failure = config.gearbox.values("failure_torque", config.leg.dof)
-    return {"mode": config.task.landing, "landable": _number(landing.landable),
+    return {"mode": config.task.landing, "status": landing.landing_status,
+            "landable": _number(landing.landable),
             "max_landing_height_m": _number(landing.max_landing_height_m),
             "peak_input_torque_nm": [_number(getattr(landing, f"{j}_peak_input_torque_nm"))
                                      for j in joints],
@@ -85,8 +86,11 @@ def optimum_landing(config, result) -> dict | None:
 def landing_clause(record: dict) -> str:
     """Whether an optimum lands its own jump, in words ("" without a landing)."""
     landing = record.get("landing")
-    if not landing or landing["landable"] is None:
+    if not landing:
         return ""
+    if landing["landable"] is None:  # the landing raised: say why
+        status = landing.get("status")
+        return f"; its landing was not assessed ({status})" if status else ""
     peaks = "/".join(f"{v:.3g}" for v in landing["peak_input_torque_nm"] if v is not None)
     limit = ("" if not landing["failure_torque_nm"] else
              f" of the {'/'.join(f'{v:g}' for v in sorted(set(landing['failure_torque_nm'])))} "

@@ -189,6 +189,15 @@ def input_gear_torque(task, x, u, p):
     return ca.vertcat(*[u[j] / gears[j] - rotor * gears[j] * joint_accel[j] for j in range(n)])
 
 
+def node_input_torque(task, p, states, controls) -> np.ndarray:
+    """``input_gear_torque`` at each column of ``states`` and ``controls``, as numbers
+    (for a stance stored without its ``input_torque``)."""
+    columns = [np.asarray(input_gear_torque(task, ca.DM(states[:, k]), ca.DM(controls[:, k]),
+                                            ca.DM(np.asarray(p, float)))).ravel()
+               for k in range(states.shape[1])]
+    return np.array(columns).T
+
+
 def rest_guess(task, p, pose, intervals):
     """The leg held still in its touchdown pose, at its static holding torque."""
     n = task.dof

@@ -267,7 +267,7 @@ function drawDetailSections() {
     element("p", {class: "note", id: "power-note", text: `Power: mechanical = joint torque × joint speed (solid); ` +
       `${DATA.power.how} (dashed).`}),
     element("h3", {text: "The jump: stance from the solution, flight by projectile motion" +
-      (DATA.landing ? ", then the touchdown and the landing stance to rest" : "")}),
+      (DATA.landing && DATA.touchdown_series ? ", then the touchdown and the landing stance to rest" : "")}),
     element("div", {class: "controls"}, [
       element("button", {id: "play", type: "button", text: "Play"}),
       element("input", {id: "time-slider", type: "range", min: "0", max: "0", value: "0", step: "1"}),
@@ -373,7 +373,8 @@ function landingRows(i) {
         `${fmt(T.landing_stance_input_torque_nm[i])} N·m, check error ${pct(T.landing_check_error[i])} %`
       : (T.landing_status[i] || "not solved")],
     ["lands its own jump (landable)", lands],
-    ["largest fall the landing stance brakes", `${fmt(T.max_landing_height_m[i])} m`],
+    ["largest fall the landing stance brakes", `${fmt(T.max_landing_height_m[i])} m` +
+      (Number.isFinite(T.max_landing_check_error[i]) ? ` (check error ${pct(T.max_landing_check_error[i])} %)` : "")],
   ];
 }
 
@@ -392,12 +393,15 @@ function emptyPlot(id, title) {
 
 function drawDesignLanding(i, series) {
   const holder = document.getElementById("landing-numbers");
-  holder.replaceChildren(tableOf(landingRows(i), null, "facts"));
+  const assessed = T.touchdown_speed_mps[i] !== null;
+  holder.replaceChildren(tableOf(assessed ? landingRows(i)
+    : [["landing", `not assessed: ${T.landing_status[i] || "no landing numbers"}`]], null, "facts"));
   const names = joints(DATA.dof);
-  if (!(series.pad_t && series.pad_t[series.pad_t.length - 1] > 0)) {  // the landing raised
-    for (const id of ["landing-pad", "landing-stance"]) {
-      emptyPlot(id, `no landing: ${T.landing_status[i] || "not assessed"}`);
-    }
+  let why = null;
+  if (!DATA.touchdown_series) why = "no touchdown series in this folder (written by an older actuopt; sweep again to draw it)";
+  else if (!(series.pad_t[series.pad_t.length - 1] > 0)) why = `no landing: ${T.landing_status[i] || "not assessed"}`;
+  if (why) {
+    for (const id of ["landing-pad", "landing-stance"]) emptyPlot(id, why);
     return;
   }
   const layout = (title, xTitle, span) => ({title: {text: title}, margin: {t: 35, b: 40},
@@ -501,7 +505,7 @@ function jumpFrames(series, takeoffVelocity) {
   const landingEnd = hasLandingStance(series) ? series.landing_t[series.landing_t.length - 1] : 0;
   const frames = [];
   for (let t = 0; t <= touchdown + landingEnd + 1e-9; t += 1 / FPS) {
-    if (t > touchdown) {
+    if (t > touchdown && landingEnd > 0) {
       const since = t - touchdown;
       const at = name => interpolate(series.landing_t, series[`landing_${name}`], since);
       frames.push({t: t, phase: "landing", since: since,

@@ -98,13 +98,19 @@ def _resample(row: np.ndarray, samples: int) -> np.ndarray:
 
 
 def _resample_keeping(rows: np.ndarray, keep, samples: int) -> np.ndarray:
-    """``rows`` (rows, nodes) at ``samples`` even positions, each index of ``keep`` (a
-    peak the report must show as it is) moved onto the sample nearest to it."""
+    """``rows`` (rows, nodes) at ``samples`` even positions, the sample nearest to each
+    index of ``keep`` (a peak the report must show as it is) moved onto it. The first and
+    last samples stay on the first and last nodes (the touchdown and the end)."""
     where = sample_positions(rows.shape[1], samples)
-    moved = np.zeros(samples, bool)
-    for index in keep:
-        nearest = np.where(moved, np.inf, np.abs(where - index)).argmin()
-        where[nearest], moved[nearest] = index, True
+    taken = np.zeros(samples, bool)
+    taken[[0, -1]] = True
+    for index in sorted(set(keep)):
+        if index in where:
+            continue
+        free = np.where(taken, np.inf, np.abs(where - index))
+        if np.isfinite(free).any():
+            nearest = free.argmin()
+            where[nearest], taken[nearest] = index, True
     where.sort()
     return np.vstack([np.interp(where, np.arange(rows.shape[1]), row) for row in rows])
 
@@ -132,7 +138,14 @@ def design_touchdown_rows(result, task, samples: int = TOUCHDOWN_SAMPLES) -> np.
         rows[: 2 + dof] = _resample_keeping(pad, peaks, samples)
     if "stance_t" in series:
         angles = np.atleast_2d(series["stance_angles"])
-        torque = np.atleast_2d(series.get("stance_input_torque", np.zeros_like(angles)))
+        if "stance_input_torque" in series:
+            torque = np.atleast_2d(series["stance_input_torque"])
+        else:  # a result stored before the stance kept it: from its states and torques
+            from actuopt.landing.stance import node_input_torque
+
+            states = np.vstack([angles, np.atleast_2d(series["stance_rates"])])
+            torque = node_input_torque(task, task.parameters(*result.ratios), states,
+                                       np.atleast_2d(series["stance_torque"]))
         peaks = [int(np.argmax(np.abs(row))) for row in torque]
         stance = _resample_keeping(np.vstack([series["stance_t"], torque, angles]), peaks, samples)
         rows[2 + dof:] = np.vstack([stance[: 1 + dof]]
