@@ -12,21 +12,15 @@ from __future__ import annotations
 import math
 
 from actuopt.answer import ACCURATE_SEED
+from actuopt.jsonable import json_number, json_ready
 from actuopt.landing.answer import landing_clause, optimum_landing
 
 # A counterpart solved accurately, by the name of an optimum of the paper's formulation.
 ACCURATE_COUNTERPART = {"seed-1dof": "seed-1dof-accurate"}
 
 
-def _number(value):
-    if value is None:
-        return None
-    value = float(value)
-    return value if math.isfinite(value) else None
-
-
 def _interval(value):
-    return None if value is None else [_number(v) for v in value]
+    return None if value is None else [json_number(v) for v in value]
 
 
 def _lattice_rows(lattice) -> list[dict]:
@@ -34,7 +28,7 @@ def _lattice_rows(lattice) -> list[dict]:
         return []
     keep = [c for c in ("hip_ratio", "knee_ratio", "height_m", "checked_height_m")
             if c in lattice.columns]
-    return [{c: _number(row[c]) for c in keep} for _, row in lattice[keep].iterrows()]
+    return [{c: json_number(row[c]) for c in keep} for _, row in lattice[keep].iterrows()]
 
 
 def optimum_record(name: str, config, optimum, hip_bounds, knee_bounds) -> dict:
@@ -44,58 +38,43 @@ def optimum_record(name: str, config, optimum, hip_bounds, knee_bounds) -> dict:
     return {
         "name": name, "convention": config.leg.convention, "dof": config.leg.dof,
         "transcription": config.task.transcription,
-        "hip_ratio": _number(optimum.hip_ratio), "knee_ratio": _number(optimum.knee_ratio),
-        "height_m": _number(optimum.height_m), "checked": bool(optimum.checked),
-        "check_error": _number(optimum.check_error),
+        "hip_ratio": json_number(optimum.hip_ratio), "knee_ratio": json_number(optimum.knee_ratio),
+        "height_m": json_number(optimum.height_m), "checked": bool(optimum.checked),
+        "check_error": json_number(optimum.check_error),
         "one_percent_region": {"hip": _interval(region.get("hip")),
                                "knee": _interval(region.get("knee"))},
         "region_contour": _contour(contour),
-        "gradient": _plain(getattr(optimum, "gradient", None)),
-        "hessian": _plain(getattr(optimum, "hessian", None)),
-        "starts": _plain(getattr(optimum, "starts", None)),
-        "solves": _plain(getattr(optimum, "solves", None)),
-        "elapsed_s": _number(getattr(optimum, "elapsed_s", None)),
+        "gradient": json_ready(getattr(optimum, "gradient", None)),
+        "hessian": json_ready(getattr(optimum, "hessian", None)),
+        "starts": json_ready(getattr(optimum, "starts", None)),
+        "solves": json_ready(getattr(optimum, "solves", None)),
+        "elapsed_s": json_number(getattr(optimum, "elapsed_s", None)),
         "hip_bounds": list(hip_bounds),
         "knee_bounds": None if knee_bounds is None else list(knee_bounds),
         "lattice": _lattice_rows(getattr(optimum, "lattice", None)),
         # The pictures: 2DoF a local map of re-solved designs around the optimum, 1DoF
         # the heights of every re-solve along the ratio.
-        "region_map": _plain(getattr(optimum, "region_map", None)),
-        "curve": _plain(getattr(optimum, "curve", None)),
+        "region_map": json_ready(getattr(optimum, "region_map", None)),
+        "curve": json_ready(getattr(optimum, "curve", None)),
         "landing": optimum_landing(config, getattr(optimum, "result", None)),
     }
-
-
-def _plain(value):
-    """numpy arrays, tuples and numbers as JSON (None for NaN)."""
-    if value is None:
-        return None
-    if hasattr(value, "tolist"):
-        value = value.tolist()
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, float):
-        return _number(value)
-    return value
 
 
 def _contour(contour):
     """The 2DoF 1% region's contour as [[hip, knee], ...] (None if not given)."""
     if contour is None:
         return None
-    return _plain(contour)
+    return json_ready(contour)
 
 
 def point_record(name: str, config, result, paper_height) -> dict:
     """One of the paper's points solved: its height, its check, the paper's height."""
     return {"name": name, "convention": config.leg.convention,
             "transcription": config.task.transcription,
-            "hip_ratio": float(result.hip_ratio), "knee_ratio": _number(result.knee_ratio),
-            "height_m": _number(result.height_m) if result.success else None,
+            "hip_ratio": float(result.hip_ratio), "knee_ratio": json_number(result.knee_ratio),
+            "height_m": json_number(result.height_m) if result.success else None,
             "checked": bool(result.passed),
-            "check_error": _number(result.check.check_error) if result.success else None,
+            "check_error": json_number(result.check.check_error) if result.success else None,
             "paper_height_m": paper_height}
 
 

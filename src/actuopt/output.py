@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import os
 import shutil
 import tempfile
@@ -12,29 +11,12 @@ from collections import Counter
 from datetime import datetime, timezone
 from pathlib import Path
 
-import numpy as np
 
 from actuopt.config import Config
 from actuopt.errors import ActuoptError
+from actuopt.jsonable import json_ready
 from actuopt.result import Artefact, Flag
 from actuopt.version import __version__
-
-
-def _plain(value):
-    """JSON-ready value: arrays to lists, NaN and infinities to None."""
-    if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (np.floating, float)):
-        return None if not math.isfinite(value) else float(value)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
 
 
 def solution_record(result, config: Config) -> dict:
@@ -52,7 +34,7 @@ def solution_record(result, config: Config) -> dict:
             record["landing_series"] = result.landing.series
     record["config"] = config.model_dump(mode="json")
     record["version"] = __version__
-    return _plain(record)
+    return json_ready(record)
 
 
 def energy_block(result) -> dict:
@@ -66,7 +48,7 @@ def energy_block(result) -> dict:
 
 def write_json(path: Path, data):
     with atomic_file(path) as scratch:
-        scratch.write_text(json.dumps(_plain(data), indent=1) + "\n")
+        scratch.write_text(json.dumps(json_ready(data), indent=1) + "\n")
 
 
 @contextlib.contextmanager

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import datetime
 import json
-import math
 import sys
 from pathlib import Path
 
 from tqdm import tqdm
 
 from actuopt.errors import ActuoptError
+from actuopt.jsonable import json_ready
 
 
 class SweepObserver:
@@ -116,15 +116,7 @@ class SweepMonitor(SweepObserver):
         if not self._log:
             return
         record = {"event": event, "time": datetime.datetime.now(datetime.UTC).isoformat(),
-                  **{k: _json_value(v) for k, v in fields.items()}}
+                  **{k: json_ready(v) for k, v in fields.items()}}
         self._log.write(json.dumps(record, allow_nan=False) + "\n")
         self._log.flush()
 
-
-def _json_value(value):
-    """Numbers as JSON allows them: NaN (a 1DoF knee, a failed height) as null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if hasattr(value, "item"):  # numpy scalars
-        return _json_value(value.item())
-    return value

@@ -4,7 +4,7 @@ whether an optimum (``actuopt optimize``, ``actuopt run``) lands its own jump.""
 
 from __future__ import annotations
 
-import math
+from actuopt.jsonable import json_number
 
 SURVIVES = ("lands its own jump: the input gears survive the touchdown on the pad and the "
             "landing stance brakes to rest, checked by re-simulation")
@@ -76,9 +76,9 @@ def optimum_landing(config, result) -> dict | None:
     landing, joints = result.landing, ("hip", "knee")[: config.leg.dof]
     failure = config.gearbox.values("failure_torque", config.leg.dof)
     return {"mode": config.task.landing, "status": landing.landing_status,
-            "landable": _number(landing.landable),
-            "max_landing_height_m": _number(landing.max_landing_height_m),
-            "peak_input_torque_nm": [_number(getattr(landing, f"{j}_peak_input_torque_nm"))
+            "landable": json_number(landing.landable),
+            "max_landing_height_m": json_number(landing.max_landing_height_m),
+            "peak_input_torque_nm": [json_number(getattr(landing, f"{j}_peak_input_torque_nm"))
                                      for j in joints],
             "failure_torque_nm": None if failure is None else list(failure)}
 
@@ -106,9 +106,3 @@ def landing_clause(record: dict) -> str:
                    "--set task.landing='\"constrain\"')")
     return f"; {verdict} (peak input-gear torque {peaks} N·m{limit}{brakes})"
 
-
-def _number(value):
-    if value is None:
-        return None
-    value = float(value)
-    return value if math.isfinite(value) else None

@@ -337,9 +337,11 @@ function landingText(i) {
 
 // ------------------------------------------------------------------ one design's landing
 
-function hasLandingStance(series) {
-  return Boolean(series.landing_t) && series.landing_t[series.landing_t.length - 1] > 0;
-}
+// A stored time row that ends after zero: a pad simulation or a landing stance the
+// design has (a design without one has its row all zero; an older folder, none).
+function endsAfterZero(times) { return Boolean(times) && times[times.length - 1] > 0; }
+
+function hasLandingStance(series) { return endsAfterZero(series.landing_t); }
 
 function landingDetails() {
   return [
@@ -399,7 +401,7 @@ function drawDesignLanding(i, series) {
   const names = joints(DATA.dof);
   let why = null;
   if (!DATA.touchdown_series) why = "no touchdown series in this folder (written by an older actuopt; sweep again to draw it)";
-  else if (!(series.pad_t[series.pad_t.length - 1] > 0)) why = `no landing: ${T.landing_status[i] || "not assessed"}`;
+  else if (!endsAfterZero(series.pad_t)) why = `no landing: ${T.landing_status[i] || "not assessed"}`;
   if (why) {
     for (const id of ["landing-pad", "landing-stance"]) emptyPlot(id, why);
     return;

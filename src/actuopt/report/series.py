@@ -121,13 +121,17 @@ def _leg_points(task, angles: np.ndarray, model_parameters) -> list[np.ndarray]:
     return [points[1, 0::3], points[0, 1::3], points[1, 1::3], points[0, 2::3]]
 
 
+def _model_parameters(task, p):
+    from actuopt.model import PARAMETERS
+
+    return p[: len(PARAMETERS)]
+
+
 def design_touchdown_rows(result, task, samples: int = TOUCHDOWN_SAMPLES) -> np.ndarray:
     """One design's touchdown as an array (rows, samples), in ``touchdown_rows`` order:
     zeros where the design has no pad simulation or landing stance."""
-    from actuopt.model import PARAMETERS
-
     dof = task.dof
-    model_parameters = task.parameters(*result.ratios)[: len(PARAMETERS)]
+    p = task.parameters(*result.ratios)
     count = (2 + dof) + (1 + dof) + len(POINT_ROWS)
     rows = np.zeros((count, samples))
     series = result.landing.series or {}
@@ -144,22 +148,18 @@ def design_touchdown_rows(result, task, samples: int = TOUCHDOWN_SAMPLES) -> np.
             from actuopt.landing.stance import node_input_torque
 
             states = np.vstack([angles, np.atleast_2d(series["stance_rates"])])
-            torque = node_input_torque(task, task.parameters(*result.ratios), states,
-                                       np.atleast_2d(series["stance_torque"]))
+            torque = node_input_torque(task, p, states, np.atleast_2d(series["stance_torque"]))
         peaks = [int(np.argmax(np.abs(row))) for row in torque]
         stance = _resample_keeping(np.vstack([series["stance_t"], torque, angles]), peaks, samples)
         rows[2 + dof:] = np.vstack([stance[: 1 + dof]]
-                                   + _leg_points(task, stance[1 + dof:], model_parameters))
+                                   + _leg_points(task, stance[1 + dof:], _model_parameters(task, p)))
     return rows
 
 
 def design_rows(result, task, samples: int = SAMPLES) -> np.ndarray:
     """One solved design's series as an array (rows, samples), in ``series_rows`` order."""
-    from actuopt.model import PARAMETERS
-
     dof = task.dof
-    knee = None if dof == 1 else result.knee_ratio
-    model_parameters = task.parameters(result.hip_ratio, knee)[: len(PARAMETERS)]
+    model_parameters = _model_parameters(task, task.parameters(*result.ratios))
     t = _resample(np.asarray(result.trajectory.t, float), samples)
     per_joint = [np.atleast_2d(getattr(result.trajectory, key))[j] for key in ("angles", "joint_speed", "torque")
                  for j in range(dof)]
