@@ -11,6 +11,7 @@ from actuopt.config.driver import NEEDS, DriverConfig
 from actuopt.config.gearbox import GearboxConfig
 from actuopt.config.landing import LandingConfig
 from actuopt.config.limits import LimitsConfig
+from actuopt.config.planar import BodyConfig, GroundConfig, check_planar
 from actuopt.config.sections import (FlagConfig, LegConfig, MotorConfig, SolverConfig,
                                      TaskConfig, _Section)
 
@@ -34,6 +35,10 @@ class Config(_Section):
         "The motor driver's limits and the winding's thermal model (section `[driver]`)."))
     limits: LimitsConfig = Field(LimitsConfig(), description=(
         "The largest jobs accepted (section `[limits]`)."))
+    body: BodyConfig = Field(BodyConfig(), description=(
+        "The planar base's body (section `[body]`; read where `leg.base = \"planar\"`)."))
+    ground: GroundConfig = Field(GroundConfig(), description=(
+        "The ground under the planar base's feet (section `[ground]`)."))
 
     @model_validator(mode="after")
     def _driver_and_masses(self):
@@ -69,6 +74,11 @@ class Config(_Section):
             raise ValueError("task.landing = \"constrain\" needs gearbox.failure_torque")
         return self
 
+    @model_validator(mode="after")
+    def _planar(self):
+        check_planar(self)
+        return self
+
     @property
     def lands(self) -> bool:
         """Whether designs get their landing: ``task.landing`` set, on the physical leg
@@ -95,7 +105,8 @@ class Config(_Section):
         # Sections added later count only where they differ from their defaults, so that
         # sweeps stored before them still resume.
         for name, default in (("gearbox", GearboxConfig()), ("driver", DriverConfig()),
-                              ("landing", LandingConfig())):
+                              ("landing", LandingConfig()), ("body", BodyConfig()),
+                              ("ground", GroundConfig())):
             if getattr(self, name) == default:
                 del data[name]
         if "gearbox" in data and self.gearbox.lossless(self.leg.dof):
@@ -109,5 +120,10 @@ class Config(_Section):
                 del data["leg"][key]
         if data["task"]["landing"] == "none":
             del data["task"]["landing"]
+        if self.leg.base == "rail":  # the planar base's keys have no effect on the rail
+            for key in ("base", "legs", "lock_body", "front_ratios"):
+                del data["leg"][key]
+            for key in ("goal", "contact_sequence", "landing_pitch_deg"):
+                del data["task"][key]
         text = json.dumps(data, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]

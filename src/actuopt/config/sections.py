@@ -165,6 +165,21 @@ class LegConfig(_Section):
         "Where the knee actuator sits (2DoF, `count_actuator_mass`): `\"hip\"`, on the "
         "hip axis (a point mass there moves with the body); `\"knee\"`, on the thigh at "
         "the knee."))
+    base: Literal["rail", "planar"] = Field("rail", description=(
+        "What carries the leg: `\"rail\"`, the paper's vertical rail (the body neither "
+        "pitches nor moves sideways; the foot slides freely); `\"planar\"`, a free body "
+        "in the sagittal plane (x, z, pitch) with `[body]`'s outline and hips and "
+        "`[ground]`'s friction (2DoF legs; docs/theory/planar.md)."))
+    legs: Literal[1, 2] = Field(1, description=(
+        "Planar base: `1`, a monoped; `2`, the sagittal half-robot, a hind and a front "
+        "leg on one body, each standing for a pair of real legs (their masses, inertias, "
+        "rotors and motor torques doubled, the same speeds)."))
+    lock_body: tuple[Literal["x", "pitch"], ...] = Field((), description=(
+        "Planar base: body coordinates held fixed (`[\"x\", \"pitch\"]` with "
+        "`ground.friction = 0` is the rail)."))
+    front_ratios: tuple[Positive, Positive] | None = Field(None, description=(
+        "Planar base, two legs: the front leg's own `[hip, knee]` gear ratios; unset: "
+        "both legs take the design's ratios (which then are the hind leg's only)."))
     built_in_actuator_mass: NonNegative = Field(0.0, description=(
         "Actuator mass per joint already inside `body_mass` (and, for the knee motor, in "
         "the thigh at the hip) [kg]; `count_actuator_mass` removes it from the body "
@@ -260,6 +275,21 @@ class TaskConfig(_Section):
     torque_smoothing: NonNegative = Field(0.0, description=(
         "Price on the integral of the squared torque rate, torques relative to their "
         "saturation torque `g·Ts` [m·s]; 0 is the plain problem."))
+    goal: Literal["height", "distance"] = Field("height", description=(
+        "What the jump maximizes: `\"height\"` (see `objective`); `\"distance\"` (planar "
+        "base), the horizontal travel of the centre of mass from its start until it falls "
+        "back to its takeoff height."))
+    contact_sequence: Literal["auto"] | tuple[tuple[str, ...], ...] = Field(
+        "auto", description=(
+            "Planar base: the stance phases, each the list of legs on the ground (`leg`; "
+            "`hind`, `front`), every foot down first, each later phase keeping some of "
+            "the feet of the one before, then the flight: `[[\"hind\", \"front\"], "
+            "[\"hind\"]]` lifts the front foot first. `\"auto\"`: the monoped's one "
+            "stance; for two legs both orders are solved and the better kept (either "
+            "allows a takeoff of both feet at once)."))
+    landing_pitch_deg: Positive = Field(15.0, description=(
+        "Planar base: the largest pitch at touchdown [deg], with the legs held in their "
+        "takeoff pose through a ballistic flight; it bounds the pitch rate at takeoff."))
     landing: Literal["none", "check", "constrain"] = Field("none", description=(
         "The touchdown after the jump (`[landing]`, `docs/theory/landing.md`): `\"none\"`; "
         "`\"check\"`: every design also gets its impact (effective mass, pad simulation, "

@@ -1,8 +1,9 @@
 """A disk cache of the derived leg models: the SymPy derivation takes about a second
 per model and process, loading its CasADi functions a few milliseconds.
 
-A model is stored under a key made of the derivation's own source (``model/leg.py``),
-the CasADi version, the joints and the convention, so that any change to the physics
+A model is stored under a key made of the derivation's own source (``model/leg.py``;
+a floating base's, ``model/planar.py``, with the leg's that it borrows from), the CasADi
+version, the joints (or legs) and the convention, so that any change to the physics
 derives afresh. The folder is ``$ACTUOPT_CACHE`` or ``$XDG_CACHE_HOME/actuopt``
 (``~/.cache/actuopt``); ``ACTUOPT_CACHE=off`` turns the cache off. A cache that cannot be
 read or written is ignored: the model is derived.
@@ -30,32 +31,44 @@ def cache_folder() -> Path | None:
     return Path(base) / "actuopt"
 
 
-def model_key(dof: int, convention: str) -> str:
-    source = resources.files("actuopt.model").joinpath("leg.py").read_bytes()
+# The sources each kind of model is derived from.
+SOURCES = {"leg": ("leg.py",), "planar": ("planar.py", "leg.py")}
+
+
+def model_key(dof: int, convention: str, kind: str = "leg") -> str:
+    files = resources.files("actuopt.model")
+    source = b"".join(files.joinpath(name).read_bytes() for name in SOURCES[kind])
     digest = hashlib.sha256(source + ca.__version__.encode()).hexdigest()[:16]
-    return f"leg-{dof}dof-{convention}-{digest}"
+    return f"{kind}-{dof}dof-{convention}-{digest}"
 
 
-def load_model(model_class, dof: int, convention: str):
-    """The cached model, or None."""
+def load_model(model_class, dof: int, convention: str, kind: str = "leg",
+               identity: dict | None = None):
+    """The cached model, or None. ``identity``: the model's fields that are not
+    functions (default: ``dof`` and ``convention``)."""
     folder = cache_folder()
     if folder is None:
         return None
-    path = folder / model_key(dof, convention)
+    path = folder / model_key(dof, convention, kind)
     functions = [f.name for f in dataclasses.fields(model_class) if f.type == "ca.Function"]
     try:
         loaded = {name: ca.Function.load(str(path / f"{name}.casadi")) for name in functions}
     except (OSError, RuntimeError):  # absent, partly written by another process, foreign
         return None
-    return model_class(dof=dof, convention=convention, **loaded)
+    if identity is None:
+        identity = {"dof": dof, "convention": convention}
+    return model_class(**identity, **loaded)
 
 
-def save_model(model) -> None:
+def save_model(model, dof: int | None = None, convention: str | None = None,
+               kind: str = "leg") -> None:
     """Store ``model`` (whole: written beside, then renamed into place); errors ignored."""
     folder = cache_folder()
     if folder is None:
         return
-    target = folder / model_key(model.dof, model.convention)
+    dof = model.dof if dof is None else dof
+    convention = model.convention if convention is None else convention
+    target = folder / model_key(dof, convention, kind)
     try:
         folder.mkdir(parents=True, exist_ok=True)
         scratch = Path(tempfile.mkdtemp(dir=folder, prefix=".partial-"))

@@ -16,7 +16,7 @@ import numpy as np
 
 from actuopt.check.resimulate import resimulate
 from actuopt.config import Config
-from actuopt.ocp.task import JumpTask
+from actuopt.ocp.planar import build_transcription, task_for
 from actuopt.ocp.transcription import TRANSCRIPTIONS, Guess, RawSolution, Transcription
 from actuopt.ocp.transcription.guess import initial_guess
 from actuopt.problem.flags import with_design_flags
@@ -39,10 +39,12 @@ def transcription_for(config: Config) -> Transcription:
     Every number (gear ratios, masses, motor data, limits) is a parameter, so configs
     that differ only in numbers share one program.
     """
-    task = JumpTask(config)
+    task = task_for(config)
     key = task.structure()
     if key not in _PROGRAMS:
-        _PROGRAMS[key] = TRANSCRIPTIONS[config.task.transcription](task, config.task.intervals)
+        build = (build_transcription if config.leg.base == "planar"
+                 else TRANSCRIPTIONS[config.task.transcription])
+        _PROGRAMS[key] = build(task, config.task.intervals)
     return _PROGRAMS[key]
 
 
@@ -71,7 +73,7 @@ class JumpProblem:
     def __init__(self, config: Config):
         self.config = config
         self.transcription = transcription_for(config)
-        self.task = JumpTask(config)  # this config's numbers; the program is shared
+        self.task = task_for(config)  # this config's numbers; the program is shared
 
     def parameters(self, hip, knee=None) -> np.ndarray:
         return self.task.parameters(hip, knee)
@@ -179,6 +181,10 @@ class JumpProblem:
 
     def checked(self, result: JumpResult) -> JumpResult:
         """``result`` with its re-simulation check and energy audit."""
+        if self.config.leg.base == "planar":
+            from actuopt.problem.planar import planar_checked
+
+            return planar_checked(self, result)
         out = resimulate(self.task, self.transcription, result.solution,
                          self.task.parameters(*result.ratios))
         return dataclasses.replace(result, check=Check.from_resimulation(out),

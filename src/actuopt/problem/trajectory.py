@@ -11,6 +11,10 @@ from actuopt.result import Trajectory
 
 def trajectory(tr: Transcription, raw: RawSolution, p) -> Trajectory:
     """The stance of ``raw`` at its nodes (torques and forces at their own grid too)."""
+    if getattr(tr.task, "planar", False):
+        from actuopt.problem.planar import planar_trajectory
+
+        return planar_trajectory(tr, raw, p)
     task, model = tr.task, tr.task.model
     n = task.dof
     mp = Parameters(p).model

@@ -31,6 +31,7 @@ from actuopt.result.fields import (
     names_text,
 )
 from actuopt.result.landing import Landing
+from actuopt.result.planar import Planar
 from actuopt.result.trajectory import StartOutcome, Trajectory
 
 if TYPE_CHECKING:
@@ -38,16 +39,17 @@ if TYPE_CHECKING:
     from actuopt.ocp.transcription import RawSolution
 
 __all__ = ["NAN", "SCHEMA_VERSION", "WARNING_FLAGS", "Artefact", "Check", "Diagnosis",
-           "Electrical", "Energy", "Flag", "JumpResult", "Landing", "StartOutcome", "Trajectory",
+           "Electrical", "Energy", "Flag", "JumpResult", "Landing", "Planar", "StartOutcome",
+           "Trajectory",
            "columns", "declarations", "declared",
            "design_key", "flagged", "names_of", "names_text", "reference_markdown",
            "report_columns", "text_columns"]
 
-SCHEMA_VERSION = 4  # of the stored results; a store of another version is refused
+SCHEMA_VERSION = 5  # of the stored results; a store of another version is refused
 
 # The parts of a result whose fields are columns, after the result's own, in order.
 PARTS = (("check", Check), ("diagnosis", Diagnosis), ("energy", Energy),
-         ("electrical", Electrical), ("landing", Landing))
+         ("electrical", Electrical), ("landing", Landing), ("planar", Planar))
 
 
 @dataclass
@@ -84,6 +86,7 @@ class JumpResult:
     energy: Energy = field(default_factory=Energy)
     electrical: Electrical = field(default_factory=Electrical)
     landing: Landing = field(default_factory=Landing)
+    planar: Planar = field(default_factory=Planar)
     trajectory: Trajectory | None = None
     solution: "RawSolution | None" = None
     outcomes: list = field(default_factory=list)  # StartOutcome of every run made here

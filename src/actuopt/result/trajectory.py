@@ -61,3 +61,41 @@ class StartOutcome:
     start: str
     usable: bool
     height: float
+
+
+@dataclass
+class PlanarTrajectory(Trajectory):
+    """A planar design's stance (``leg.base = "planar"``): the rail's series (angles,
+    rates, torques and speeds one row per joint, hip and knee of each leg; the leg
+    points those of the first leg, in the world) and the floating base's own. Enough to
+    replay the plan: the body's state, each foot's force, the phase of every node."""
+
+    body_x: np.ndarray = declared(None, "m", "the body's centre of mass, forward")
+    body_z: np.ndarray = declared(None, "m", "the body's centre of mass, up")
+    pitch: np.ndarray = declared(None, "rad, nose up", "the body's pitch")
+    body_vx: np.ndarray = declared(None, "m/s", "rate of body_x")
+    body_vz: np.ndarray = declared(None, "m/s", "rate of body_z")
+    pitch_rate: np.ndarray = declared(None, "rad/s", "rate of pitch")
+    foot_force_t: np.ndarray = declared(None, "s", "times of the foot forces")
+    foot_force_x: np.ndarray = declared(None, "N", (
+        "each foot's horizontal ground force, one row per leg (forward positive)"))
+    foot_force_z: np.ndarray = declared(None, "N", "each foot's normal ground force, one row per leg")
+    com_x: np.ndarray = declared(None, "m", "centre of mass, forward")
+    com_z: np.ndarray = declared(None, "m", "centre of mass, up")
+    com_vx: np.ndarray = declared(None, "m/s", "centre of mass velocity, forward")
+    com_vz: np.ndarray = declared(None, "m/s", "centre of mass velocity, up")
+    phase: np.ndarray = declared(None, "-", (
+        "the stance phase of each node, counted from 0 (a phase's last node is its own)"))
+    feet_x: np.ndarray = declared(None, "m", "each foot's position, one row per leg")
+    feet_z: np.ndarray = declared(None, "m", "each foot's height, one row per leg")
+    outline_x: np.ndarray = declared(None, "m", (
+        "the body's corners (rear bottom, front bottom, front top, rear top) and every "
+        "leg's hip, knee and foot, one row each: the animation's points"))
+    outline_z: np.ndarray = declared(None, "m", "the heights of outline_x's points")
+    total_mass_kg: float = declared(None, "kg", "the robot's mass (every leg counted)")
+
+    def sample(self, name: str, t) -> np.ndarray:
+        if name in ("foot_force_x", "foot_force_z"):
+            series = np.atleast_2d(getattr(self, name))
+            return np.vstack([np.interp(t, self.foot_force_t, row) for row in series])
+        return super().sample(name, t)

@@ -86,6 +86,8 @@ class Transcription(ABC):
     """
 
     name: str = ""
+    # Ipopt options of cold starts beyond the defaults (a program may need its own).
+    cold_options: dict = {}
 
     def __init__(self, task: JumpTask, intervals: int):
         self.task = task
@@ -244,7 +246,8 @@ class Transcription(ABC):
         warm = dict(ipopt, warm_start_init_point="yes", mu_init=options.warm_start_barrier,
                     warm_start_bound_push=1e-5, warm_start_slack_bound_push=1e-5,
                     warm_start_mult_bound_push=1e-5)
-        self._cold = ca.nlpsol("cold", "ipopt", nlp, dict(plugin, ipopt=ipopt))
+        self._cold = ca.nlpsol("cold", "ipopt", nlp, dict(plugin, ipopt={
+            **ipopt, **self.cold_options}))
         self._warm = ca.nlpsol("warm", "ipopt", nlp, dict(plugin, ipopt=warm)) \
             if options.warm_start else self._cold
         variables = self.decision_variables()

@@ -25,6 +25,8 @@ def _smoothstep(s):
 
 
 def initial_guess(kind: str, transcription: Transcription, parameters: np.ndarray) -> Guess:
+    if hasattr(transcription, "initial_guess"):  # a program with guesses of its own
+        return transcription.initial_guess(kind, parameters)
     task = transcription.task
     par = dict(zip(TASK_PARAMETERS, parameters))
     stance = FREE_TIME_GUESS if task.free_time else par["stance_time"]
