@@ -24,6 +24,11 @@ from actuopt.ocp.planar.task import Phase, PlanarTask
 from actuopt.ocp.transcription.base import Guess, RawSolution, Transcription
 
 
+# The rate [1/s] at which a sticking foot's drift from its place decays (critically
+# damped): a few stance mesh intervals, slow enough for the mesh to resolve.
+CONTACT_RATE = 20.0
+
+
 def graded_fractions(intervals: int, ratio: float) -> np.ndarray:
     """Node fractions of a phase, its first interval ``ratio`` times its last."""
     widths = np.linspace(ratio, 1.0, intervals)
@@ -166,11 +171,22 @@ class PlanarTranscription(Transcription):
         jac, drift = jac[rows, :], drift[rows]
         generalized = model.actuation(u) + ca.mtimes(jac.T, f)
         residual = ca.mtimes(model.mass_matrix(q, mp), accel) + model.bias(q, qd, mp) - generalized
+        # Each sticking foot's place and speed enter its acceleration constraint
+        # (Baumgarte's stabilization): on an exact trajectory both are zero and the
+        # constraint is unchanged, but the collocation's error can no longer let a foot
+        # drift from its place (held at the acceleration alone, it did: a frictionless
+        # monoped with its body's x and pitch held rose 21 m on a 24-interval mesh).
+        feet = [3 * i + 2 for i in range(task.legs)]
+        start = model.points(task.start_state(p)[:n], mp)[:, feet]
+        place = ca.reshape(model.points(q, mp)[:, feet] - start, 2 * task.legs, 1)
+        speed = ca.mtimes(jac, qd)
         contact = []
         for i in range(task.legs):
             block = slice(self.rows * i, self.rows * (i + 1))
-            contact.append(w[i] * (ca.mtimes(jac[block, :], accel) + drift[block])
-                           + (1 - w[i]) * f[block])
+            error = (ca.mtimes(jac[block, :], accel) + drift[block]
+                     + 2 * CONTACT_RATE * speed[block]
+                     + CONTACT_RATE**2 * place[rows][block])
+            contact.append(w[i] * error + (1 - w[i]) * f[block])
         dynamics = ca.Function("dynamics", [x, a, u, f, w, p],
                                [ca.vertcat(residual[list(free)], *contact)])
         feet = model.points(q, mp)[1, [3 * i + 2 for i in range(task.legs)]].T
@@ -208,7 +224,13 @@ class PlanarTranscription(Transcription):
         defect = x[:, 1:] - x[:, :-1] - h / 6 * (s_nodes[:, :-1] + 4 * s_mid + s_nodes[:, 1:])
         opti.subject_to(ca.vec(defect) == 0)
         inner = ca.horzcat(x[:, 1:], xm)
-        self._add_path(inner, ca.horzcat(u[:, 1:], um))
+        # The envelope holds at the start's torque too (the first phase's first node; a
+        # later phase's is the one before's last), the state limits where the state moves.
+        if k == 0:
+            self._add_map(task.motor_slacks, [ca.horzcat(x, xm), ca.horzcat(u, um)])
+        else:
+            self._add_map(task.motor_slacks, [inner, ca.horzcat(u[:, 1:], um)])
+        self._add_map(lambda xx, _, pp: task.state_slacks(xx, pp), [inner, ca.horzcat(u[:, 1:], um)])
         self._add_map(lambda xx, ff, pp: task.cone_slacks(ff, pp), [xs, f])
         if not all(isinstance(v, int) and v == 1 for v in self.weights(phase)):
             opti.subject_to(ca.vec(lifted.map(2 * intervals)(
@@ -228,11 +250,6 @@ class PlanarTranscription(Transcription):
         ps = ca.SX.sym("p", len(self.parameter_names))
         slack = ca.Function("slack", [xs, other, ps], [build(xs, other, ps)])
         self.opti.subject_to(ca.vec(slack.map(columns[0].shape[1])(*columns, self.p)) >= 0)
-
-    def _add_path(self, x, u):
-        task = self.task
-        self._add_map(task.motor_slacks, [x, u])
-        self._add_map(lambda xx, _, pp: task.state_slacks(xx, pp), [x, u])
 
     def torque_rate_integral(self):
         """The squared torque rate relative to each joint's peak torque, over the stance."""

@@ -1,0 +1,78 @@
+"""The planar floating base's dynamics against a second derivation (recursive
+Newton-Euler in NumPy, ``independent_planar.py``), at random states, both layouts."""
+
+import numpy as np
+import pytest
+
+from actuopt.model.planar import build_planar_model, planar_parameters
+
+from independent_planar import NewtonEulerBase
+
+SAMPLES = 20
+AGREEMENT = 1e-9  # relative; the two derivations differ by rounding only
+
+
+def random_values(legs: int, rng) -> dict:
+    """Parameters unlike any preset's, each leg its own (a value taken from the wrong leg
+    or a preset built into a formula shows)."""
+    names = planar_parameters(legs)
+    values = {name: float(rng.uniform(0.05, 0.6)) for name in names}
+    for name in names:
+        if name.startswith(("hip_x", "hip_z")):
+            values[name] = float(rng.uniform(-0.2, 0.2))
+        if "inertia" in name:
+            values[name] = float(rng.uniform(1e-4, 5e-2))
+        if "ratio" in name:
+            values[name] = float(rng.uniform(2, 12))
+    return values
+
+
+def relative(ours, theirs):
+    return float(np.max(np.abs(ours - theirs)) / max(np.max(np.abs(theirs)), 1.0))
+
+
+@pytest.mark.parametrize("legs", [1, 2])
+def test_mass_matrix_bias_and_feet_agree_with_newton_euler(legs):
+    rng = np.random.default_rng(24 + legs)
+    model = build_planar_model(legs)
+    n = model.n_coordinates
+    for _ in range(SAMPLES):
+        values = random_values(legs, rng)
+        mp = np.array([values[k] for k in planar_parameters(legs)])
+        other = NewtonEulerBase(legs, values)
+        q, qd = rng.uniform(-2, 2, n), rng.uniform(-5, 5, n)
+        assert relative(np.array(model.mass_matrix(q, mp)), other.mass_matrix(q)) < AGREEMENT
+        assert relative(np.ravel(model.bias(q, qd, mp)), other.bias(q, qd)) < AGREEMENT
+        assert relative(np.array(model.foot_jacobian(q, mp)), other.foot_jacobian(q)) < AGREEMENT
+        assert relative(np.ravel(model.foot_bias(q, qd, mp)), other.foot_bias(q, qd)) < AGREEMENT
+        ours = np.ravel(model.momentum(q, qd, mp))
+        assert relative(ours, other.momentum(q, qd)[0]) < AGREEMENT
+
+
+def test_held_body_on_frictionless_ground_has_the_rails_dynamics():
+    """The monoped with its body's x and pitch held and its foot sliding is the rail leg:
+    its angle accelerations and normal force are the rail model's (``model/leg.py``,
+    derived apart) at random stance states, torques and parameters."""
+    from actuopt.model.leg import PARAMETERS, build_leg_model
+    from actuopt.model.planar import constrained_dynamics
+
+    rng = np.random.default_rng(7)
+    rail, model = build_leg_model(2, "physical"), build_planar_model(1)
+    for _ in range(SAMPLES):
+        values = random_values(1, rng)
+        values.update(hip_x_0=0.0, hip_z_0=0.0)
+        leg = {name: values.get(f"{name}_0", values.get(name)) for name in PARAMETERS}
+        mp = np.array([values[k] for k in planar_parameters(1)])
+        angles = [rng.uniform(0.1, 1.4), rng.uniform(1.7, 3.0)]
+        rates, torques = rng.uniform(-5, 5, 2), rng.uniform(-20, 20, 2)
+        q = np.array([0.0, 0.0, 0.0, *angles])
+        q[1] = -float(model.points(q, mp)[1, 2])  # the foot on the ground
+        qd = np.zeros(5)
+        qd[3:] = rates
+        qd[1] = -float((model.foot_jacobian(q, mp) @ qd)[1])  # the foot's height held
+        accel, force = constrained_dynamics(model, q, qd, torques, mp, (0,), True, (1, 3, 4))
+        x = np.concatenate([angles, rates])
+        theirs = np.ravel(rail.acceleration(x, torques, [leg[k] for k in PARAMETERS]))
+        assert relative(np.ravel(accel)[3:], theirs) < AGREEMENT
+        normal = float(rail.ground_force(x, torques, [leg[k] for k in PARAMETERS]))
+        assert relative(float(force[0]), normal) < AGREEMENT

@@ -1,0 +1,122 @@
+"""The jump on a free planar body (``leg.base = "planar"``): bad input refused in one
+line; the monoped's plan and its replays inside the friction cone, on the ground's side,
+its flight conserving momentum; the rail reproduced with the body's x and pitch held on a
+frictionless ground; a narrower cone that binds and costs height."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from actuopt import JumpProblem, load_config
+from actuopt.check.resimulate import resimulate
+from actuopt.ocp.planar.task import PlanarTask
+
+from helpers import actuopt_in_process, assert_one_line_exit_2
+
+PLANAR = ["--preset", "mini-cheetah-planar", "--hip", "5", "--knee", "5"]
+# Every start; the landing is not under test. The preset's 40 intervals: on 24 the held
+# frictionless monoped at (5, 5) found a plan its replay did not reproduce.
+COARSE = ['task.landing="none"', 'solver.starts=["extension", "countermovement"]']
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--set", "ground.friction=-0.1"], "ground.friction"),
+    (["--set", 'task.goal="sideways"'], "task.goal"),
+    (["--set", 'task.contact_sequence=[["leg"], ["front"]]'], "names the leg 'front'"),
+    (["--set", "body.hip_offsets=[[0.3, 0.0]]"], "lies outside the body"),
+    (["--set", "body.height=0.8"], "below the ground"),
+    (["--set", 'task.goal="distance"', "--set", 'leg.base="rail"'], "needs leg.base"),
+])
+def test_bad_planar_input_is_one_line_exit_2(capsys, tmp_path, args, message):
+    status, _, stderr = actuopt_in_process(capsys, "solve", *PLANAR, *args, "--out",
+                                           str(tmp_path / "out"), cwd=tmp_path)
+    assert_one_line_exit_2(status, stderr, message)
+    assert list(tmp_path.iterdir()) == []
+
+
+def planar(*overrides, preset="mini-cheetah-planar"):
+    return load_config(preset, overrides=[*COARSE, *overrides])
+
+
+def forces(result):
+    """Each foot's (Fx, Fz) at the plan's nodes and midpoints."""
+    return result.trajectory.foot_force_x, result.trajectory.foot_force_z
+
+
+@pytest.fixture(scope="module")
+def monoped():
+    config = planar()
+    return config, JumpProblem(config).solve(5, 5)
+
+
+@pytest.mark.slow
+def test_the_monoped_passes_inside_its_cone_above_the_ground(monoped):
+    config, result = monoped
+    assert result.success and result.check.passed_by, result.check.check_note
+    weight = PlanarTask(config).weight(PlanarTask(config).parameters(5, 5))
+    mu, tolerance = config.ground.friction, 0.01 * weight  # the issue's 1% of the weight
+    fx, fz = (np.atleast_2d(f) for f in forces(result))
+    assert fz.min() >= -tolerance
+    assert np.all(np.abs(fx) <= mu * fz + tolerance)
+    planar_part = result.planar
+    for prefix in ("", "resim_", "tracked_"):
+        assert getattr(planar_part, f"{prefix}cone_excess") <= 0.01, prefix
+        assert getattr(planar_part, f"{prefix}lowest_point_m") >= -1e-3, prefix
+    # The cone binds: the best push leans on its edge.
+    assert planar_part.friction_ratio == pytest.approx(mu, rel=1e-6)
+    # The landing-pitch bound holds in the plan and, within a degree, in its replay.
+    bound = config.task.landing_pitch_deg
+    assert abs(planar_part.touchdown_pitch_deg) <= bound + 1e-6
+    assert abs(planar_part.replay_touchdown_pitch_deg) <= bound + 1.0
+
+
+@pytest.mark.slow
+def test_the_replayed_flight_conserves_momentum(monoped):
+    _, result = monoped
+    assert result.planar.flight_status == "ok"
+    assert result.planar.flight_momentum_drift < 1e-6
+    assert result.planar.flight_angular_momentum_drift < 1e-6
+    # Ballistic: the apex is the takeoff CoM's height plus vz^2 / 2g.
+    t = result.trajectory
+    rise = t.com_vz[-1] ** 2 / (2 * 9.81)
+    assert result.planar.com_rise_m == pytest.approx(rise, rel=1e-9)
+    assert result.planar.com_apex_m == pytest.approx(t.com_z[-1] - t.com_z[0] + rise, rel=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("hip, knee", [(5, 5), (9, 9)])
+def test_held_body_on_frictionless_ground_is_the_rail(hip, knee):
+    """The physics agree: the held monoped's plan, its torques replayed on the rail's
+    own model (``model/leg.py``, derived apart from ``model/planar.py``), reaches the
+    heights its replays on the planar model reach. The programs agree at (5, 5); at
+    (9, 9) each has more than one local optimum and they stop on different ones."""
+    common = [*COARSE, 'task.objective="foot_clearance"', "task.intervals=40"]
+    rail_problem = JumpProblem(load_config("mini-cheetah-2dof", overrides=common))
+    rail = rail_problem.solve(hip, knee)
+    held = JumpProblem(planar('task.objective="foot_clearance"', "ground.friction=0",
+                              'leg.lock_body=["x", "pitch"]'))
+    cold = held.solve(hip, knee)
+    assert rail.check.passed_by and cold.check.passed_by
+    if (hip, knee) == (5, 5):
+        assert cold.height_m == pytest.approx(rail.height_m, rel=1e-3)  # the issue's 0.1%
+    plan = cold.solution
+    on_rail = dataclasses.replace(
+        rail.solution, states=np.vstack([plan.states[3:5], plan.states[8:10]]),
+        controls=plan.controls, stance_time=plan.stance_time, extra={})
+    replay = resimulate(rail_problem.task, rail_problem.transcription, on_rail,
+                        rail_problem.parameters(hip, knee))
+    # Open loop, the same torques on the two models: the same height (at (5, 5) they
+    # agree to 6e-6 where the open loop itself drifts 4% from the plan). The tracked
+    # replays hold the plan by feedback laws of their own: each reproduces the plan.
+    assert replay["resim_height"] == pytest.approx(cold.check.resim_height_m, rel=1e-4)
+    assert replay["tracked_height"] == pytest.approx(cold.height_m, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_a_narrow_cone_binds_and_costs_height(monoped):
+    _, wide = monoped
+    narrow = JumpProblem(planar("ground.friction=0.2")).solve(5, 5)
+    assert narrow.check.passed_by
+    assert narrow.planar.friction_ratio == pytest.approx(0.2, rel=1e-6)
+    assert narrow.height_m < wide.height_m * 0.99
