@@ -31,7 +31,8 @@ def relative(ours, theirs):
     return float(np.max(np.abs(ours - theirs)) / max(np.max(np.abs(theirs)), 1.0))
 
 
-@pytest.mark.parametrize("legs", [1, 2])
+# The two-leg model takes some 14 s of CPU to derive where the disk cache is cold.
+@pytest.mark.parametrize("legs", [1, pytest.param(2, marks=pytest.mark.slow)])
 def test_mass_matrix_bias_and_feet_agree_with_newton_euler(legs):
     rng = np.random.default_rng(24 + legs)
     model = build_planar_model(legs)
