@@ -120,3 +120,19 @@ def test_a_narrow_cone_binds_and_costs_height(monoped):
     assert narrow.check.passed_by
     assert narrow.planar.friction_ratio == pytest.approx(0.2, rel=1e-6)
     assert narrow.height_m < wide.height_m * 0.99
+
+
+@pytest.mark.slow
+def test_the_trajectory_holds_what_a_replay_needs(monoped):
+    config, result = monoped
+    t, leg = result.trajectory, config.leg
+    # The robot's mass by hand: the body (with the ab/ad link) and the one leg's links.
+    assert t.total_mass_kg == pytest.approx(leg.body_mass + leg.thigh_mass + leg.shank_mass)
+    nodes = len(t.t)
+    for name in ("body_x", "body_z", "pitch", "body_vx", "body_vz", "pitch_rate", "com_x",
+                 "com_z", "com_vx", "com_vz", "phase"):
+        assert np.shape(getattr(t, name)) == (nodes,), name
+    assert np.atleast_2d(t.foot_force_x).shape == (1, len(t.foot_force_t))
+    # The body starts level and at rest, its hip above the foot.
+    assert t.pitch[0] == 0 and t.body_vz[0] == 0
+    assert t.body_z[0] == pytest.approx(leg.start_hip_height())
