@@ -39,9 +39,8 @@ class PlanarTranscription(Transcription):
     """A :class:`PlanarTask` transcribed: one program for every design of a structure."""
 
     name = "planar_hermite_simpson"
-    # The barrier parameter set adaptively: on the physical monoped at (5, 5), (9, 9) and
-    # (3, 3), 40 intervals, cold starts took 100-220 iterations instead of 500-1000 with
-    # Ipopt's monotone default (bench/HISTORY.md).
+    # Cold starts with Ipopt's adaptive barrier update (its monotone default is the
+    # rail's).
     cold_options = {"mu_strategy": "adaptive"}
 
     def __init__(self, task: PlanarTask, intervals: int | None = None):
