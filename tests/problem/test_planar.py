@@ -136,3 +136,15 @@ def test_the_trajectory_holds_what_a_replay_needs(monoped):
     # The body starts level and at rest, its hip above the foot.
     assert t.pitch[0] == 0 and t.body_vz[0] == 0
     assert t.body_z[0] == pytest.approx(leg.start_hip_height())
+
+
+@pytest.mark.slow
+def test_a_rail_configuration_on_the_planar_base_solves():
+    """`--set leg.base='"planar"'` on the rail's 2DoF preset, with the stated defaults."""
+    config = load_config("mini-cheetah-2dof", overrides=[
+        'leg.base="planar"', 'task.landing="none"', "task.intervals=40",
+        'solver.starts=["countermovement"]'])
+    result = JumpProblem(config).solve(5, 5)
+    assert result.check.passed_by, result.check.check_note
+    assert result.planar.friction_ratio <= config.ground.friction * (1 + 1e-6)
+    assert abs(result.planar.touchdown_pitch_deg) <= config.task.landing_pitch_deg + 1e-6
