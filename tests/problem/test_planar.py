@@ -148,3 +148,27 @@ def test_a_rail_configuration_on_the_planar_base_solves():
     assert result.check.passed_by, result.check.check_note
     assert result.planar.friction_ratio <= config.ground.friction * (1 + 1e-6)
     assert abs(result.planar.touchdown_pitch_deg) <= config.task.landing_pitch_deg + 1e-6
+
+
+@pytest.mark.slow
+def test_the_half_robot_lifting_both_feet_at_once_passes_inside_its_cones():
+    """The sagittal layout (two legs, each a pair), both feet leaving together."""
+    config = load_config("mini-cheetah-sagittal", overrides=[
+        'task.landing="none"', 'solver.starts=["countermovement"]',
+        'task.contact_sequence=[["hind", "front"]]'])
+    result = JumpProblem(config).solve(5, 5)
+    assert result.check.passed_by, result.check.check_note
+    leg, part = config.leg, result.planar
+    # The body and its ab/ad links, and four real legs' thighs and shanks.
+    assert part.total_mass_kg == pytest.approx(leg.body_mass + 4 * (leg.thigh_mass
+                                                                    + leg.shank_mass))
+    weight = 9.81 * part.total_mass_kg
+    fx, fz = forces(result)
+    assert np.shape(fx) == (2, len(result.trajectory.foot_force_t))
+    assert fz.min() >= -0.01 * weight
+    assert np.all(np.abs(fx) <= config.ground.friction * fz + 0.01 * weight)
+    for prefix in ("", "resim_", "tracked_"):
+        assert getattr(part, f"{prefix}cone_excess") <= 0.01, prefix
+        assert getattr(part, f"{prefix}lowest_point_m") >= -1e-3, prefix
+    assert abs(part.touchdown_pitch_deg) <= config.task.landing_pitch_deg + 1e-6
+    assert part.flight_momentum_drift < 1e-6 and part.flight_angular_momentum_drift < 1e-6
