@@ -21,10 +21,10 @@ _LAZY = {
     "LandingConfig": "actuopt.config.landing",
     "LimitsConfig": "actuopt.config.limits",
     "SimulatorConfig": "actuopt.config.simulator",
+    "TaskConfig": "actuopt.config.task",
     "TransmissionConfig": "actuopt.config.transmission",
     **{name: "actuopt.config.sections" for name in (
-        "LegConfig", "MotorConfig", "NonNegative", "Positive", "SolverConfig",
-        "TaskConfig")},
+        "LegConfig", "MotorConfig", "NonNegative", "Positive", "SolverConfig")},
     **{name: "actuopt.config.ranges" for name in (
         "check_bounds", "check_joints", "joint_bounds", "joint_ratios", "parameter_range",
         "parse_bounds", "parse_range")},

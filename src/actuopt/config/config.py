@@ -11,10 +11,11 @@ from actuopt.config.driver import NEEDS, DriverConfig
 from actuopt.config.gearbox import GearboxConfig
 from actuopt.config.landing import LandingConfig
 from actuopt.config.limits import LimitsConfig
-from actuopt.config.simulator import SimulatorConfig
 from actuopt.config.flags import FlagConfig
-from actuopt.config.sections import (LegConfig, MotorConfig, SolverConfig,
-                                     TaskConfig, _Section)
+from actuopt.config.planar import BodyConfig, GroundConfig, check_planar
+from actuopt.config.simulator import SimulatorConfig
+from actuopt.config.sections import LegConfig, MotorConfig, SolverConfig, _Section
+from actuopt.config.task import TaskConfig
 from actuopt.config.transmission import TransmissionConfig
 
 
@@ -42,6 +43,10 @@ class Config(_Section):
     transmission: TransmissionConfig = Field(TransmissionConfig(), description=(
         "A constant ratio per joint, or a ratio profile along the stroke (section "
         "`[transmission]`)."))
+    body: BodyConfig = Field(BodyConfig(), description=(
+        "The planar base's body (section `[body]`; read where `leg.base = \"planar\"`)."))
+    ground: GroundConfig = Field(GroundConfig(), description=(
+        "The ground under the planar base's feet (section `[ground]`)."))
 
     @model_validator(mode="after")
     def _driver_and_masses(self):
@@ -112,6 +117,11 @@ class Config(_Section):
             raise ValueError("leg.built_in_actuator_mass leaves the body no mass")
         return self
 
+    @model_validator(mode="after")
+    def _planar(self):
+        check_planar(self)
+        return self
+
     @property
     def lands(self) -> bool:
         """Whether designs get their landing: ``task.landing`` set, on the physical leg
@@ -146,7 +156,8 @@ class Config(_Section):
         # sweeps stored before them still resume.
         for name, default in (("gearbox", GearboxConfig()), ("driver", DriverConfig()),
                               ("landing", LandingConfig()), ("simulator", SimulatorConfig()),
-                              ("transmission", TransmissionConfig())):
+                              ("transmission", TransmissionConfig()), ("body", BodyConfig()),
+                              ("ground", GroundConfig())):
             if getattr(self, name) == default:
                 del data[name]
         if "gearbox" in data:  # a key added later: part of it only where set
@@ -172,5 +183,10 @@ class Config(_Section):
                 del data["task"][key]
         if data["task"]["landing"] == "none":
             del data["task"]["landing"]
+        if self.leg.base == "rail":  # the planar base's keys have no effect on the rail
+            for key in ("base", "legs", "lock_body", "front_ratios"):
+                del data["leg"][key]
+            for key in ("contact_sequence", "landing_pitch_deg"):
+                del data["task"][key]
         text = json.dumps(data, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -1,5 +1,5 @@
-"""The sections of a study's configuration: motor, leg, task and solver (the flags'
-thresholds: ``config/flags.py``)."""
+"""The sections of a study's configuration: motor, leg and solver (the task:
+``config/task.py``; the flags' thresholds: ``config/flags.py``)."""
 
 from __future__ import annotations
 
@@ -176,6 +176,21 @@ class LegConfig(_Section):
         "Where the knee actuator sits (2DoF, `count_actuator_mass`): `\"hip\"`, on the "
         "hip axis (a point mass there moves with the body); `\"knee\"`, on the thigh at "
         "the knee."))
+    base: Literal["rail", "planar"] = Field("rail", description=(
+        "What carries the leg: `\"rail\"`, the paper's vertical rail (the body neither "
+        "pitches nor moves sideways; the foot slides freely); `\"planar\"`, a free body "
+        "in the sagittal plane (x, z, pitch) with `[body]`'s outline and hips and "
+        "`[ground]`'s friction (2DoF legs; docs/theory/planar.md)."))
+    legs: Literal[1, 2] = Field(1, description=(
+        "Planar base: `1`, a monoped; `2`, the sagittal half-robot, a hind and a front "
+        "leg on one body, each standing for a pair of real legs (their masses, inertias, "
+        "rotors and motor torques doubled, the same speeds)."))
+    lock_body: tuple[Literal["x", "pitch"], ...] = Field((), description=(
+        "Planar base: body coordinates held fixed (`[\"x\", \"pitch\"]` with "
+        "`ground.friction = 0` is the rail)."))
+    front_ratios: tuple[Positive, Positive] | None = Field(None, description=(
+        "Planar base, two legs: the front leg's own `[hip, knee]` gear ratios; unset: "
+        "both legs take the design's ratios (which then are the hind leg's only)."))
     built_in_actuator_mass: NonNegative = Field(0.0, description=(
         "Actuator mass per joint already inside `body_mass` (and, for the knee motor, in "
         "the thigh at the hip) [kg]; `count_actuator_mass` removes it from the body "
@@ -251,74 +266,6 @@ class LegConfig(_Section):
         if not lo <= angle <= hi:
             raise ValueError(f"initial_{name}_angle_deg = {angle} is outside "
                              f"{name}_angle_limits_deg [{lo}, {hi}]")
-
-
-class TaskConfig(_Section):
-    """The jump as an optimal control problem and its transcription."""
-
-    countermovement: StrictBool = Field(True, description=(
-        "`false` keeps the hip at or above its start height (no crouch)."))
-    stance_time: Literal["free"] | Positive = Field("free", description=(
-        "`\"free\"` (optimized between `min_stance_time` and `max_stance_time`) or a "
-        "fixed stance time [s]."))
-    max_stance_time: Positive = Field(1.25, description=(
-        "Longest free stance [s]; a fixed `stance_time` may not exceed it."))
-    min_stance_time: Positive = Field(0.02, description=(
-        "Shortest free stance [s]; below `max_stance_time`."))
-    transcription: Literal["hermite_simpson", "trapezoidal", "backward_euler"] = Field(
-        "hermite_simpson", description=(
-            "`\"hermite_simpson\"` (separated form), `\"trapezoidal\"` or "
-            "`\"backward_euler\"` (exactly as the paper's code steps it)."))
-    intervals: Annotated[int, Field(ge=2, le=5000)] = Field(40, description=(
-        "Number of mesh intervals over the stance."))
-    mesh_grading: Annotated[float, Field(ge=1, le=100)] = Field(1.0, description=(
-        "Ratio of the first to the last interval length. The push ends at takeoff, the "
-        "last node, where the dynamics are fastest; 1 is a uniform mesh (the paper's)."))
-    objective: Literal["foot_clearance", "com_apex"] = Field("foot_clearance", description=(
-        "`\"foot_clearance\"`: foot clearance at the apex with the leg held in its "
-        "takeoff pose, `vz²/(2g)`; `\"com_apex\"`: the apex of the centre of mass, "
-        "`z_com + vz²/(2g)`, as the paper maximizes."))
-    time_penalty: NonNegative = Field(0.05, description=(
-        "Price on stance time [m of height per s of stance, m/s]; free stance only. "
-        "Without it the leg may idle before it pushes at no loss of height, and the mesh "
-        "offers spurious optima that stretch the stance to move the push onto the finest "
-        "intervals. At an interior optimum the price costs height only to second order."))
-    torque_smoothing: NonNegative = Field(0.0, description=(
-        "Price on the integral of the squared torque rate, torques relative to their "
-        "saturation torque `g·Ts` [m·s]; 0 is the plain problem."))
-    landing: Literal["none", "check", "constrain"] = Field("none", description=(
-        "The touchdown after the jump (`[landing]`, `docs/theory/landing.md`): `\"none\"`; "
-        "`\"check\"`: every design also gets its impact (effective mass, pad simulation, "
-        "peak input-gear torque) and its landing stance; `\"constrain\"`: also the jump is "
-        "kept within `gearbox.failure_torque` at touchdown and capped at the height the "
-        "landing stance can brake. The physical convention only (no effect on the seed's)."))
-
-    goal: Literal["height", "energy"] = Field("height", description=(
-        "What the program optimizes: `\"height\"`, the most height (as `objective` "
-        "measures it); `\"energy\"`, the least energy per jump (`energy`) with the height "
-        "at least `min_height` (the points of `actuopt pareto`)."))
-    min_height: Positive | None = Field(None, description=(
-        "The least height [m] of `goal = \"energy\"`, measured as `objective` measures it."))
-    energy: Literal["auto", "electrical", "copper", "mechanical"] = Field("auto", description=(
-        "The energy per jump `goal = \"energy\"` minimizes: `\"electrical\"` (motor work "
-        "plus copper loss, regeneration credited), `\"copper\"` (copper loss `R·i²`), "
-        "`\"mechanical\"` (the motors' positive work); `\"auto\"`: electrical where the "
-        "motor has `torque_constant` and `phase_resistance`, else mechanical."))
-
-    @model_validator(mode="after")
-    def _goal(self):
-        if self.goal == "energy" and self.min_height is None:
-            raise ValueError("task.goal = \"energy\" needs task.min_height")
-        return self
-
-    @model_validator(mode="after")
-    def _times(self):
-        if self.stance_time != "free" and self.stance_time > self.max_stance_time:
-            raise ValueError(f"stance_time {self.stance_time} exceeds max_stance_time "
-                             f"{self.max_stance_time}")
-        if self.min_stance_time >= self.max_stance_time:
-            raise ValueError("min_stance_time must be below max_stance_time")
-        return self
 
 
 class SolverConfig(_Section):

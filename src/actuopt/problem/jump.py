@@ -18,7 +18,7 @@ from actuopt.model import GRAVITY
 
 from actuopt.check.resimulate import resimulate
 from actuopt.config import Config
-from actuopt.ocp.task import JumpTask
+from actuopt.ocp.planar import build_transcription, task_for
 from actuopt.ocp.transcription import TRANSCRIPTIONS, Guess, RawSolution, Transcription
 from actuopt.ocp.transcription.guess import initial_guess
 from actuopt.problem.flags import with_design_flags
@@ -42,10 +42,12 @@ def transcription_for(config: Config) -> Transcription:
     Every number (gear ratios, masses, motor data, limits) is a parameter, so configs
     that differ only in numbers share one program.
     """
-    task = JumpTask(config)
+    task = task_for(config)
     key = task.structure()
     if key not in _PROGRAMS:
-        _PROGRAMS[key] = TRANSCRIPTIONS[config.task.transcription](task, config.task.intervals)
+        build = (build_transcription if config.leg.base == "planar"
+                 else TRANSCRIPTIONS[config.task.transcription])
+        _PROGRAMS[key] = build(task, config.task.intervals)
     return _PROGRAMS[key]
 
 
@@ -74,7 +76,7 @@ class JumpProblem:
     def __init__(self, config: Config):
         self.config = config
         self.transcription = transcription_for(config)
-        self.task = JumpTask(config)  # this config's numbers; the program is shared
+        self.task = task_for(config)  # this config's numbers; the program is shared
 
     def parameters(self, hip=None, knee=None) -> np.ndarray:
         return self.task.parameters(hip, knee)
@@ -190,7 +192,7 @@ class JumpProblem:
         """``result`` with its plan replayed in MuJoCo (the physical convention; the seed's
         says why it has none), flagged ``simulator_disagrees`` where it passed its check
         and MuJoCo's replay is more than ``solver.accuracy`` off."""
-        from actuopt.result.simulator import PROFILE_STATUS, SEED_STATUS
+        from actuopt.result.simulator import PLANAR_STATUS, PROFILE_STATUS, SEED_STATUS
 
         if not result.success or result.solution is None:
             return result
@@ -200,6 +202,8 @@ class JumpProblem:
             return result
         if self.config.transmission.varies:
             return dataclasses.replace(result, simulator=Simulator(mujoco_status=PROFILE_STATUS))
+        if self.config.leg.base == "planar":
+            return dataclasses.replace(result, simulator=Simulator(mujoco_status=PLANAR_STATUS))
         from actuopt.landing.assess import touchdown_pose
         from actuopt.simulator.replay import replay_design
 
@@ -220,6 +224,10 @@ class JumpProblem:
 
     def checked(self, result: JumpResult) -> JumpResult:
         """``result`` with its re-simulation check and energy audit."""
+        if self.config.leg.base == "planar":
+            from actuopt.problem.planar import planar_checked
+
+            return planar_checked(self, result)
         out = resimulate(self.task, self.transcription, result.solution,
                          self.task.parameters(*result.ratios))
         return dataclasses.replace(result, check=Check.from_resimulation(out),

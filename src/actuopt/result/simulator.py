@@ -14,6 +14,9 @@ SEED_STATUS = ("none: the seed convention's torques act on absolute angles and i
 # constants of the model.
 PROFILE_STATUS = ("none: a ratio profile varies the gear and the armature Jr·g(θ)² along "
                   "the stroke; a MuJoCo joint's gear and armature are constant")
+# Why a design on the planar base has none: the MuJoCo export is the rail's leg.
+PLANAR_STATUS = ("none: the MuJoCo export is the leg on its rail; the planar base's plan "
+                 "is checked by actuopt's own hybrid replays")
 
 
 @dataclass
