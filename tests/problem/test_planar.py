@@ -85,21 +85,24 @@ def test_the_replayed_flight_conserves_momentum(monoped):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("hip, knee", [(5, 5), (9, 9)])
-def test_held_body_on_frictionless_ground_is_the_rail(hip, knee):
-    """The physics agree: the held monoped's plan, its torques replayed on the rail's
-    own model (``model/leg.py``, derived apart from ``model/planar.py``), reaches the
-    heights its replays on the planar model reach. The programs agree at (5, 5); at
-    (9, 9) each has more than one local optimum and they stop on different ones."""
-    common = [*COARSE, 'task.objective="foot_clearance"', "task.intervals=40"]
+@pytest.mark.parametrize("hip, knee, intervals", [(5, 5, 40), (7, 4, 40), (9, 9, 80)])
+def test_held_body_on_frictionless_ground_is_the_rail(hip, knee, intervals):
+    """The held monoped on frictionless ground jumps as high as the rail's 2DoF leg
+    (within the issue's 0.1%), and the physics agree: its plan's torques replayed on the
+    rail's own model (``model/leg.py``, derived apart from ``model/planar.py``) reach the
+    heights its replays on the planar model reach. At (9, 9) on 40 intervals the rail's
+    program stops on a plan of 0.28 s stance (0.5569 m, passing its check) that the
+    planar one does not reach from its starts (0.5386 m, 0.39 s); on 80 both reach the
+    0.39 s plan, 0.002% apart."""
+    mesh = f"task.intervals={intervals}"
+    common = [*COARSE, 'task.objective="foot_clearance"', mesh]
     rail_problem = JumpProblem(load_config("mini-cheetah-2dof", overrides=common))
     rail = rail_problem.solve(hip, knee)
     held = JumpProblem(planar('task.objective="foot_clearance"', "ground.friction=0",
-                              'leg.lock_body=["x", "pitch"]'))
+                              'leg.lock_body=["x", "pitch"]', mesh))
     cold = held.solve(hip, knee)
     assert rail.check.passed_by and cold.check.passed_by
-    if (hip, knee) == (5, 5):
-        assert cold.height_m == pytest.approx(rail.height_m, rel=1e-3)  # the issue's 0.1%
+    assert cold.height_m == pytest.approx(rail.height_m, rel=1e-3)  # the issue's 0.1%
     plan = cold.solution
     on_rail = dataclasses.replace(
         rail.solution, states=np.vstack([plan.states[3:5], plan.states[8:10]]),

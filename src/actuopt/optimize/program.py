@@ -84,7 +84,7 @@ class FreeProgram:
         self._plugin = {"expand": True, "print_time": False, "error_on_fail": False,
                         "detect_simple_bounds": True}
         self._ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter,
-                       "tol": options.tol}
+                       "tol": options.tol, **self.transcription.ipopt_options}
         # The same warm-start settings as the fixed program (transcription.base).
         self._warm_options = dict(self._ipopt, warm_start_init_point="yes",
                                   mu_init=options.warm_start_barrier, warm_start_bound_push=1e-5,

@@ -153,6 +153,7 @@ class PlanarTask:
                 solver.warm_start, solver.warm_start_barrier)
 
     # ------------------------------------------------------------ numbers
+    @property
     def parameter_names(self) -> tuple[str, ...]:
         return planar_task_parameters(self.legs)
 
@@ -197,7 +198,7 @@ class PlanarTask:
         for i, (x, z) in enumerate(body["hip_offsets"]):
             values[f"hip_x_{i}"], values[f"hip_z_{i}"] = x, z
         values["sequence"] = 1.0 if np.isnan(values["sequence"]) else values["sequence"]
-        return np.array([float(values[k]) for k in self.parameter_names()])
+        return np.array([float(values[k]) for k in self.parameter_names])
 
     def model_parameters(self, p):
         """The model's parameter vector (``model.planar.planar_parameters``) from ``p``:

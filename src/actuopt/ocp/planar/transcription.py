@@ -39,8 +39,12 @@ class PlanarTranscription(Transcription):
     """A :class:`PlanarTask` transcribed: one program for every design of a structure."""
 
     name = "planar_hermite_simpson"
-    # Cold starts with Ipopt's adaptive barrier update (its monotone default is the
-    # rail's).
+    # The goal is in metres (about 0.5) beside rows of newtons and newton-metres in the
+    # hundreds: scaled by 100, the monoped's cold starts at (5, 5) take 94 and 100
+    # iterations instead of 631 and 603 and reach the same height, where unscaled the
+    # extension start stopped on a lower one (bench/HISTORY.md). Cold starts with
+    # Ipopt's adaptive barrier update (its monotone default is the rail's).
+    ipopt_options = {"obj_scaling_factor": 100.0}
     cold_options = {"mu_strategy": "adaptive"}
 
     def __init__(self, task: PlanarTask, intervals: int | None = None):
@@ -50,7 +54,7 @@ class PlanarTranscription(Transcription):
         self.phase_list = task.phases()
         self.phase_intervals = task.phase_intervals()
         self.intervals = sum(self.phase_intervals)
-        self.parameter_names = task.parameter_names()
+        self.parameter_names = task.parameter_names
         self.opti = opti = ca.Opti()
         self.p = opti.parameter(len(self.parameter_names))
         par = task.unpack(self.p)

@@ -90,7 +90,9 @@ class Transcription(ABC):
     """
 
     name: str = ""
-    # Ipopt options of cold starts beyond the defaults (a program may need its own).
+    # Ipopt options beyond the defaults (a program may need its own): of every solve, and
+    # of cold starts only.
+    ipopt_options: dict = {}
     cold_options: dict = {}
 
     def __init__(self, task: JumpTask, intervals: int):
@@ -281,7 +283,8 @@ class Transcription(ABC):
         # bench/HISTORY.md.)
         plugin = {"expand": True, "print_time": False, "error_on_fail": False,
                   "detect_simple_bounds": True}
-        ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol}
+        ipopt = {"print_level": 0, "sb": "yes", "max_iter": options.max_iter, "tol": options.tol,
+                 **self.ipopt_options}
         # Pushes of 1e-5 (variables, slacks and multipliers off their bounds): a
         # neighbour's point sits on bounds that the new design moves (a gear's speed
         # limit), and a point pushed too little stalls at tiny steps; 1e-5 takes fewer
