@@ -73,8 +73,10 @@ def test_torque_smoothing_makes_the_folded_crouch_checkable():
     high. A small price on the torque rate removes the chatter at a cost of under 1% of
     height, and the solution passes even the open-loop replay."""
     mesh = "task.intervals=40"  # the mesh of the measurement (README)
-    plain = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=0"])
-    smooth = load_config("mini-cheetah-2dof", overrides=[mesh, "task.torque_smoothing=1e-5"])
+    apart = "simulator.replay=false"  # actuopt's own replays are under test
+    plain = load_config("mini-cheetah-2dof", overrides=[mesh, apart, "task.torque_smoothing=0"])
+    smooth = load_config("mini-cheetah-2dof",
+                         overrides=[mesh, apart, "task.torque_smoothing=1e-5"])
     chattering = solve(plain, 9.0, 4.5, continuation=False)
     smoothed = solve(smooth, 9.0, 4.5, continuation=False)
     assert chattering.check.resim_error > 0.1

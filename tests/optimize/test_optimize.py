@@ -162,6 +162,31 @@ def test_an_optimum_that_lands_says_so_first_and_in_its_report(tmp_path, capsys)
     assert html.escape(line) in report and "the optimum's touchdown" in report
 
 
+@pytest.mark.slow  # two optimizations of the physical 1DoF leg on a coarse mesh
+def test_the_designs_on_the_way_skip_the_replay_and_landing_the_answer_gets_them():
+    """The lattice and the designs on the way to the optimum are solved without the
+    MuJoCo replay and the landing assessment (columns, no height): the answer has both,
+    in its own configuration, and is the optimum found with neither skipped."""
+    from actuopt.optimize.search import completed, lattice_config
+
+    config = load_config("mini-cheetah-1dof", overrides=[TINY_INTERVALS])
+    assert config.simulates and config.task.landing == "check"
+    optimum = optimize(config, (6.0, 16.0), workers=1, lattice_points=3)
+    result = optimum.result
+    assert result.config == config
+    assert result.simulator.mujoco_status == "ok" and result.simulator.mujoco_error < 0.01
+    assert result.landing.landing_status and not result.landing.landing_status.startswith("failed")
+    assert not math.isnan(result.landing.input_torque_margin_nm)
+    assert (optimum.lattice["mujoco_status"].fillna("") == "").all()
+    # The same answer as with the replay and the landing left out everywhere.
+    quiet = optimize(lattice_config(config), (6.0, 16.0), workers=1, lattice_points=3)
+    assert quiet.ratios == optimum.ratios and quiet.height_m == optimum.height_m
+    assert math.isnan(quiet.result.simulator.mujoco_height_m)
+    # Completing an answer already in its configuration changes nothing.
+    problem = JumpProblem(config)
+    assert completed(problem, result) is result
+
+
 @pytest.mark.parametrize("args, message", [
     (["--hip", "5:5"], "hip bounds need LO < HI, got 5:5"),
     (["--hip", "8:4"], "hip bounds need LO < HI, got 8:4"),

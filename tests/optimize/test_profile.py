@@ -140,7 +140,8 @@ README = {
 @pytest.mark.parametrize("preset", sorted(README))
 def test_the_readme_profiles(preset):
     ratios, height, checked, gain, binds, torques = README[preset]
-    config = load_config(preset)
+    # The profile has no MuJoCo replay; its constant start's replay is not under test.
+    config = load_config(preset, overrides=["simulator.replay=false"])
     constant = JumpProblem(config).solve(*ratios)
     result = free_profile(config, constant, 5)
     assert result.passed

@@ -6,7 +6,9 @@ import pytest
 from actuopt.config import load_config
 from actuopt.problem.jump import JumpProblem
 
-U8 = ['gearbox.map="compact-u8"', "leg.count_actuator_mass=true", 'task.landing="none"']
+# The landing and the MuJoCo replay add columns, not heights: not under test here.
+U8 = ['gearbox.map="compact-u8"', "leg.count_actuator_mass=true", 'task.landing="none"',
+      "simulator.replay=false"]
 
 
 @pytest.mark.slow
@@ -67,7 +69,7 @@ def test_mini_cheetah_2dof_front_points():
                                   (0.568514, (6.059611, 4.371231), 15.37)):
         config = load_config("mini-cheetah-2dof", overrides=[
             'task.landing="none"', 'task.goal="energy"', f"task.min_height={level}",
-            'task.energy="mechanical"'])
+            'task.energy="mechanical"', "simulator.replay=false"])
         result = settle(config, JumpProblem(config).solve(*ratios))
         assert result.passed and result.height_m >= level * (1 - 1e-6)
         work = _positive_work(result.trajectory)

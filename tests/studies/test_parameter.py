@@ -14,7 +14,9 @@ from actuopt.studies.parameter import (parse_vary,
                                      run_parameter_study, study_configs)
 from helpers import actuopt_in_process, assert_one_line_exit_2
 
-STUDY = ["study", "--preset", "mini-cheetah-1dof", "--set", 'task.landing="none"']
+# The landing and the MuJoCo replay add columns, not heights: not under test here.
+STUDY = ["study", "--preset", "mini-cheetah-1dof", "--set", 'task.landing="none"',
+         "--set", "simulator.replay=false"]
 
 
 @pytest.mark.parametrize("args, message", [
@@ -153,7 +155,8 @@ def test_body_mass_study_on_the_mini_cheetah_1dof(capsys, tmp_path):
     assert (table["hip_lo"] < table["hip_ratio"]).all() and (table["hip_ratio"] < table["hip_hi"]).all()
     for (mass, previous), height in zip(zip(table["leg.body_mass"][1:], ratios), heights[1:]):
         config = load_config("mini-cheetah-1dof", overrides=[f"leg.body_mass={mass}",
-                                                             'task.landing="none"'])
+                                                             'task.landing="none"',
+                                                             "simulator.replay=false"])
         assert height >= solve(config, previous, continuation=False).height_m * (1 - 1e-6)
     assert stdout.splitlines()[0].startswith("The optimal gear ratio")
     assert (out / "report.html").is_file()

@@ -97,7 +97,8 @@ def test_parallel_batches_equal_one_process(batch_designs):
 def test_lattice_on_a_2dof_grid_is_the_grids_and_needs_no_particular_worker_count(monkeypatch):
     # A coarse mesh (10 intervals): what is checked is where the starts are made.
     config = load_config("mini-cheetah-2dof", overrides=[
-        "task.intervals=10", 'solver.refine="none"', 'solver.multistart="lattice"'])
+        "task.intervals=10", 'solver.refine="none"', 'solver.multistart="lattice"',
+        NO_SIMULATOR])
     grid = [6.0, 8.0, 10.0]
     cold = []
     attempts = JumpProblem.attempts

@@ -105,11 +105,14 @@ def _continued(config, previous):
 
 
 def _from_lattice(config, bounds, lattice, spec, started, workers) -> Optimum:
-    from actuopt.optimize.search import basins, polish
+    from actuopt.optimize.design import config_with
+    from actuopt.optimize.search import basins, completed, lattice_config, polish
     from actuopt.optimize.sensitivity import Neighbours
     from actuopt.problem import JumpProblem
 
-    problem = JumpProblem(config)
+    # The designs on the way skip what adds columns but no height (the landing in
+    # "check" mode, the MuJoCo replay), as the lattice's do; the answer gets them.
+    problem = JumpProblem(lattice_config(config))
     starts = basins(lattice)
     if not starts:
         raise ActuoptError("no design of the lattice could be solved; widen the bounds")
@@ -118,8 +121,10 @@ def _from_lattice(config, bounds, lattice, spec, started, workers) -> Optimum:
     solves += len(starts)
     result, polished_used = _checked_optimum(problem, polished, starts[0], spec)
     solves += 1
+    answer_config = config
     if polished_used is not None and not spec.empty:  # the optimal leg's own problem
         problem = JumpProblem(result.config)
+        answer_config = config_with(config, spec.values(polished_used))
     ratios = tuple(r for r in result.ratios if r is not None)
     neighbours = Neighbours(problem, {_key(ratios): result.solution}, workers)
     for r in lattice.results.values():  # lattice designs: warm-start sources too
@@ -129,6 +134,7 @@ def _from_lattice(config, bounds, lattice, spec, started, workers) -> Optimum:
     if spec.empty:
         result, solved = _best_by_height(problem, result, neighbours, bounds)
         solves += solved
+    result = completed(JumpProblem(answer_config), result)
     found = _sensitivity(problem, result, neighbours, bounds)
     return Optimum(
         **found, starts=len(lattice.results), polished=len(starts),

@@ -3,6 +3,7 @@ sweep folder read back), then the ratios freed and the best few basins polished.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import time
@@ -46,6 +47,33 @@ def _lattice_design(config: Config, ratios) -> JumpResult:
     return solve(config, *ratios, continuation=False)
 
 
+def lattice_config(config: Config) -> Config:
+    """The configuration the lattice's designs are solved in. The lattice only picks the
+    basins to polish: its designs skip the landing assessment (in "check" mode it adds
+    columns, not height) and the MuJoCo replay (columns and a warning flag, no height),
+    which the optimum gets (:func:`completed`)."""
+    update = {}
+    if config.task.landing == "check":
+        update["task"] = config.task.model_copy(update={"landing": "none"})
+    if config.simulator.replay:
+        update["simulator"] = config.simulator.model_copy(update={"replay": False})
+    return config.model_copy(update=update) if update else config
+
+
+def completed(problem: JumpProblem, result: JumpResult) -> JumpResult:
+    """A lattice design, taken as the optimum, with what the lattice left out: its
+    landing and its MuJoCo replay, in the optimum's own configuration."""
+    solved_in, config = result.config, problem.config
+    if solved_in is None or solved_in == config:
+        return result
+    result = dataclasses.replace(result, config=config)
+    if solved_in.task.landing != config.task.landing:
+        result = problem.landed(result)
+    if solved_in.simulator.replay != config.simulator.replay:
+        result = problem.simulated(result)
+    return result
+
+
 def solve_lattice(config: Config, bounds, points: int | None, workers,
                   observer: SweepObserver | None) -> SweepResult:
     """The coarse lattice: each design solved as :func:`actuopt.problem.jump.solve` does (every
@@ -63,12 +91,7 @@ def solve_lattice(config: Config, bounds, points: int | None, workers,
     transcription_for(config)  # built before the workers fork: they inherit it
     observer.started(total=len(designs), stored=0, batches=1, failed=0,
                      backend=f"optimize lattice, {workers or 'default'} workers")
-    # The lattice only picks the basins to polish: its designs skip the landing
-    # assessment (in "check" mode it adds columns, not height), which the optimum gets.
-    solved_as = config
-    if config.task.landing == "check":
-        solved_as = config.model_copy(update={"task": config.task.model_copy(
-            update={"landing": "none"})})
+    solved_as = lattice_config(config)
     results = fork_map(functools.partial(_lattice_design, solved_as), designs, workers,
                            on_done=lambda r: observer.design("lattice", r.success))
     table = results_table(results)
