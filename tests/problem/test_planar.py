@@ -175,3 +175,22 @@ def test_the_half_robot_lifting_both_feet_at_once_passes_inside_its_cones():
         assert getattr(part, f"{prefix}lowest_point_m") >= -1e-3, prefix
     assert abs(part.touchdown_pitch_deg) <= config.task.landing_pitch_deg + 1e-6
     assert part.flight_momentum_drift < 1e-6 and part.flight_angular_momentum_drift < 1e-6
+
+
+@pytest.mark.slow
+def test_the_readme_answer_off_the_rail():
+    """README: the 2DoF preset's leg on the free body, at `optimize`'s answer (4.54,
+    4.95), 0.6552 m with the friction cone and the pitch at touchdown binding; as built
+    (6, 9.33) 0.4554 m."""
+    config = load_config("mini-cheetah-2dof", overrides=['leg.base="planar"',
+                                                         'task.landing="none"'])
+    problem = JumpProblem(config)
+    best = problem.solve(4.538589, 4.954993)
+    assert best.check.passed_by, best.check.check_note
+    assert best.height_m == pytest.approx(0.6552, abs=5e-4)
+    assert best.planar.friction_ratio == pytest.approx(config.ground.friction, rel=1e-3)
+    assert abs(best.planar.touchdown_pitch_deg) == pytest.approx(
+        config.task.landing_pitch_deg, rel=1e-3)
+    built = problem.solve(6.0, 9.33)
+    assert built.check.passed_by and built.height_m == pytest.approx(0.4554, abs=5e-4)
+    assert built.height_m < best.height_m
