@@ -198,7 +198,8 @@ def test_height_falls_as_losses_grow(gear):
     """Monotonicity: lower efficiency, more Coulomb or viscous friction, lower height."""
     def height(*settings):
         config = load_config("mini-cheetah-1dof", overrides=[
-            "task.countermovement=false", 'task.landing="none"', *settings])
+            "task.countermovement=false", 'task.landing="none"', "simulator.replay=false",
+            *settings])  # the optimizer's heights are compared: no replay under test
         return JumpProblem(config).solve(gear).height_m
 
     by_efficiency = [height(f"gearbox.efficiency={eta}") for eta in (1.0, 0.9, 0.8)]
@@ -210,7 +211,8 @@ def test_height_falls_as_losses_grow(gear):
 
 @pytest.mark.slow
 def test_energy_audit_of_a_solved_lossy_2dof_design():
-    no_landing = ['task.landing="none"']  # the jump's audit is under test, not the landing
+    # The jump's audit is under test, not the landing or the MuJoCo replay.
+    no_landing = ['task.landing="none"', "simulator.replay=false"]
     result = JumpProblem(load_config("mini-cheetah-2dof-losses", overrides=no_landing)).solve(
         5.0, 4.5)
     assert result.success and result.check.passed_by

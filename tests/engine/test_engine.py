@@ -26,7 +26,7 @@ from actuopt.config import load_config
 from actuopt.errors import ActuoptError
 from actuopt.engine.backends import LocalBackend
 from actuopt.engine.guard import DesignTimeout, deadline
-from actuopt.problem.jump import JumpProblem
+from actuopt.problem.jump import JumpProblem, transcription_for
 from actuopt.engine.progress import SweepMonitor, SweepObserver
 from actuopt.result import SCHEMA_VERSION
 from actuopt.engine.store import STORE_NAME, SweepStore
@@ -320,9 +320,12 @@ def test_deadline_in_a_thread_fails_an_overrunning_body_when_it_ends():
 def test_timeout_stops_a_running_ipopt_solve():
     # A 2DoF design on a fine mesh from two cold starts: seconds of Ipopt, against the
     # sweep's own overhead of a few tens of milliseconds.
+    # The landing and the MuJoCo replay come after the solve: not under test.
     config = load_config("mini-cheetah-2dof", overrides=['solver.refine="none"',
-                                                         "task.intervals=120"])
-    run_sweep(config, [9.0], [9.0], workers=1)  # builds the solver: not interruptible
+                                                         "task.intervals=120",
+                                                         'task.landing="none"',
+                                                         "simulator.replay=false"])
+    transcription_for(config)  # builds the solver: not interruptible
     started = time.monotonic()
     untimed = run_sweep(config, [9.0], [9.0], workers=1).table
     solving = time.monotonic() - started

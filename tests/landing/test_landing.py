@@ -322,8 +322,9 @@ def test_a_landing_sweep_writes_its_columns_figures_and_sentences(tmp_path):
     from actuopt.studies.sweep_folder import write_sweep
     from actuopt.sweep import run_sweep
 
-    config = load_config("mini-cheetah-2dof", overrides=[
-        "task.intervals=24", 'solver.refine="none"', 'solver.starts=["extension"]'])
+    config = load_config("mini-cheetah-2dof", overrides=[  # the replay is not under test
+        "task.intervals=24", 'solver.refine="none"', 'solver.starts=["extension"]',
+        "simulator.replay=false"])
     result = run_sweep(config, [5.0, 9.0], [5.0, 9.0], workers=1)
     write_sweep(result, tmp_path, figures=True)
     table = pd.read_csv(tmp_path / "results.csv")
