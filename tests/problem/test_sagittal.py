@@ -1,13 +1,16 @@
 """The sagittal half-robot (`mini-cheetah-sagittal`: a hind and a front leg on one body,
 each standing for a pair): both feet leaving together inside their cones, the front leg's
-own ratios, a staggered takeoff holding the simultaneous one, and the README's answers
-for height and distance."""
+own ratios, a staggered takeoff holding the simultaneous one and the other order beating
+it, and the README's answers for height and distance."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from actuopt import JumpProblem, load_config
 from actuopt.ocp.planar.task import PlanarTask
+from actuopt.ocp.transcription.base import Guess
 
 
 def forces(result):
@@ -15,13 +18,19 @@ def forces(result):
     return result.trajectory.foot_force_x, result.trajectory.foot_force_z
 
 
-@pytest.mark.slow
-def test_the_half_robot_lifting_both_feet_at_once_passes_inside_its_cones():
-    """The sagittal layout (two legs, each a pair), both feet leaving together."""
+@pytest.fixture(scope="module")
+def together():
+    """The sagittal layout at (5, 5), both feet leaving together: (config, result)."""
     config = load_config("mini-cheetah-sagittal", overrides=[
         'task.landing="none"', 'solver.starts=["countermovement"]',
         'task.contact_sequence=[["hind", "front"]]'])
-    result = JumpProblem(config).solve(5, 5)
+    return config, JumpProblem(config).solve(5, 5)
+
+
+@pytest.mark.slow
+def test_the_half_robot_lifting_both_feet_at_once_passes_inside_its_cones(together):
+    """The sagittal layout (two legs, each a pair), both feet leaving together."""
+    config, result = together
     assert result.check.passed_by, result.check.check_note
     leg, part = config.leg, result.planar
     # The body and its ab/ad links, and four real legs' thighs and shanks.
@@ -37,6 +46,28 @@ def test_the_half_robot_lifting_both_feet_at_once_passes_inside_its_cones():
         assert getattr(part, f"{prefix}lowest_point_m") >= -1e-3, prefix
     assert abs(part.touchdown_pitch_deg) <= config.task.landing_pitch_deg + 1e-6
     assert part.flight_momentum_drift < 1e-6 and part.flight_angular_momentum_drift < 1e-6
+
+
+@pytest.mark.slow
+def test_the_torque_speed_figure_draws_both_legs_in_their_pairs_boxes(
+        monkeypatch, tmp_path, together):
+    """torque_speed.png of the half-robot: a row per leg, each joint's box two motors'
+    (each planar leg stands for a pair), and every planned torque inside it."""
+    from actuopt.figures import design
+
+    config, result = together
+    drawn = []
+    monkeypatch.setattr(design, "save_figure", lambda fig, path: drawn.append(fig))
+    design.torque_speed(result, config, tmp_path / "torque_speed.png")
+    axes = [ax for ax in drawn[0].axes if ax.get_title()]
+    assert [ax.get_title() for ax in axes] == [
+        "hind hip, gear 5", "hind knee, gear 5", "front hip, gear 5", "front knee, gear 5"]
+    motor = PlanarTask(config).motor
+    box = 2 * motor.joint_side(5.0)["max_torque"]
+    assert axes[0].get_ylim()[1] == pytest.approx(1.15 * box)
+    torques = np.asarray(result.trajectory.controls)
+    assert np.abs(torques).max() <= box * (1 + 1e-6)
+    assert np.abs(torques).max() > 0.5 * box  # a single motor's box would not hold it
 
 
 @pytest.mark.slow
@@ -97,17 +128,50 @@ def test_the_readme_distance_answer_of_the_half_robot():
 
 
 @pytest.mark.slow
-def test_a_staggered_takeoff_holds_the_simultaneous_one():
+def test_a_staggered_takeoff_holds_the_simultaneous_one(together):
     """A given order (`[["hind", "front"], ["hind"]]`: both feet, then the hind foot
     alone) contains both feet leaving together as the case of an empty second phase. At
     (5, 5) its optimum is that case: the second phase shrinks to nothing and the height is
     the simultaneous takeoff's."""
     overrides = ['task.landing="none"', 'solver.starts=["countermovement"]']
-    together = JumpProblem(load_config("mini-cheetah-sagittal", overrides=overrides)).solve(5, 5)
+    _, both_at_once = together
     staggered = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
         *overrides, 'task.contact_sequence=[["hind", "front"], ["hind"]]'])).solve(5, 5)
     assert staggered.check.passed_by, staggered.check.check_note
     assert staggered.planar.contact_sequence == "hind + front; hind"
     first, second = (float(d) for d in staggered.planar.phase_times_s.split(";"))
     assert second < 1e-6 * first
-    assert staggered.height_m == pytest.approx(together.height_m, rel=1e-4)
+    assert staggered.height_m == pytest.approx(both_at_once.height_m, rel=1e-4)
+
+
+@pytest.mark.slow
+def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
+    """The other order (`[["hind", "front"], ["front"]]`: the hind foot leaves first and
+    the front leg pushes on) jumps higher at (5, 5) than both feet at once: 0.8009 m
+    against 0.7037 m, inside the front foot's cone, the hind foot carrying nothing once
+    it has left. `"auto"` reaches it from the takeoff of both feet at once (about 1300
+    iterations); here the solve starts from that answer, stored without its multipliers
+    (`tests/data/sagittal_front_last_5_5.npz`), and must converge, pass the check and
+    beat the simultaneous takeoff solved here."""
+    overrides = ['task.landing="none"', 'solver.starts=["countermovement"]']
+    _, both_at_once = together
+    problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
+        *overrides, 'task.contact_sequence=[["hind", "front"], ["front"]]']))
+    stored = np.load(Path(__file__).parents[1] / "data" / "sagittal_front_last_5_5.npz")
+    guess = Guess(stored["states"], stored["controls"], float(stored["stance_time"]),
+                  "stored", None, {key[len("extra_"):]: stored[key] for key in stored.files
+                                   if key.startswith("extra_")})
+    run = problem.transcription.solve(problem.parameters(5, 5), guess)
+    assert run.usable, run.status
+    result = problem.assess(5, 5, [run])
+    assert result.check.passed_by, result.check.check_note
+    assert result.planar.contact_sequence == "hind + front; front"
+    first, second = (float(d) for d in result.planar.phase_times_s.split(";"))
+    assert second > 0.05
+    assert result.height_m == pytest.approx(0.8009, abs=5e-4)
+    assert result.height_m > 1.1 * both_at_once.height_m
+    fx, fz = forces(result)
+    weight = 9.81 * result.planar.total_mass_kg
+    later = result.trajectory.foot_force_t > first + 1e-9
+    assert np.abs(np.vstack([fx[0, later], fz[0, later]])).max() < 1e-6 * weight
+    assert np.all(np.abs(fx[1]) <= 0.4 * fz[1] + 0.01 * weight)

@@ -116,31 +116,44 @@ def torque_speed(result, config: Config, path):
     task = JumpTask(config)
     motor = task.motor
     names = _joint_names(task.dof)
-    fig, axes = plt.subplots(1, len(names), figsize=(6 * len(names), 4.5), squeeze=False)
     gears = [result.hip_ratio] + ([result.knee_ratio] if task.dof == 2 else [])
+    # The planar half-robot's rows: the hind leg, then the front leg (its own ratios
+    # where `leg.front_ratios` gives them); each planar leg stands for a pair of real
+    # legs, so its joint's box is two motors'.
+    legs = config.leg.legs if config.leg.base == "planar" else 1
+    pair = 2 if legs == 2 else 1
+    rows = [("", gears)] if legs == 1 else [
+        ("hind ", gears), ("front ", list(config.leg.front_ratios or gears))]
+    fig, axes = plt.subplots(len(rows), len(names), figsize=(6 * len(names), 4.5 * len(rows)),
+                             squeeze=False)
     t = np.asarray(result.trajectory.control_t)
-    for j, (ax, name) in enumerate(zip(axes[0], names)):
-        gear = gears[j]
-        side = motor.joint_side(gear)
-        span_w, span_t = side["max_speed"] * 1.15, side["max_torque"] * 1.15
-        ax.add_patch(plt.Rectangle((-span_w, -span_t), 2 * span_w, 2 * span_t, color=UNATTAINABLE))
-        w, tau = envelope_polygon(gear, motor, "box")
-        ax.fill(w, tau, color=BOX_SHADE, label="box (torque, speed)")
-        if config.motor.envelope == "line":
-            w, tau = envelope_polygon(gear, motor, "line", task.line_sides[j])
-            ax.fill(w, tau, color=LINE_SHADE, label="with the voltage band")
-        speed = np.asarray(result.trajectory.control_joint_speed)[j]
-        torque = np.asarray(result.trajectory.controls)[j]
-        points = ax.scatter(speed, torque, c=t, cmap=JOINT_MAPS[name], s=14, zorder=3)
-        fig.colorbar(points, ax=ax, label="time [s]")
-        ax.set_xlim(-span_w, span_w)
-        ax.set_ylim(-span_t, span_t)
-        ax.axhline(0, color="0.5", lw=0.5)
-        ax.axvline(0, color="0.5", lw=0.5)
-        ax.set_xlabel(f"{name} speed [rad/s, joint side]")
-        ax.set_ylabel(f"{name} torque [N·m, joint side]")
-        ax.set_title(f"{name}, gear {gear:g}")
-        ax.legend(fontsize=7, loc="lower left")
+    speeds = np.asarray(result.trajectory.control_joint_speed)
+    torques = np.asarray(result.trajectory.controls)
+    for row, (leg, leg_gears) in enumerate(rows):
+        for j, name in enumerate(names):
+            ax, gear, index = axes[row][j], leg_gears[j], row * len(names) + j
+            side = motor.joint_side(gear)
+            span_w, span_t = side["max_speed"] * 1.15, pair * side["max_torque"] * 1.15
+            ax.add_patch(plt.Rectangle((-span_w, -span_t), 2 * span_w, 2 * span_t,
+                                       color=UNATTAINABLE))
+            w, tau = envelope_polygon(gear, motor, "box")
+            ax.fill(w, pair * np.asarray(tau), color=BOX_SHADE, label="box (torque, speed)")
+            if config.motor.envelope == "line":
+                w, tau = envelope_polygon(gear, motor, "line", task.line_sides[j])
+                ax.fill(w, pair * np.asarray(tau), color=LINE_SHADE,
+                        label="with the voltage band")
+            points = ax.scatter(speeds[index], torques[index], c=t, cmap=JOINT_MAPS[name],
+                                s=14, zorder=3)
+            fig.colorbar(points, ax=ax, label="time [s]")
+            ax.set_xlim(-span_w, span_w)
+            ax.set_ylim(-span_t, span_t)
+            ax.axhline(0, color="0.5", lw=0.5)
+            ax.axvline(0, color="0.5", lw=0.5)
+            ax.set_xlabel(f"{leg}{name} speed [rad/s, joint side]")
+            ax.set_ylabel(f"{leg}{name} torque [N·m, joint side"
+                          + (", two motors]" if pair == 2 else "]"))
+            ax.set_title(f"{leg}{name}, gear {gear:g}")
+            ax.legend(fontsize=7, loc="lower left")
     save_figure(fig, path)
 
 

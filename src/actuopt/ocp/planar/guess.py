@@ -93,3 +93,44 @@ def _algebraic(tr, t, states, accel, parameters) -> dict:
         out[f"forces_{k}"] = force
     out["midpoints"] = np.hstack(mids)
     return out
+
+
+# The later phase's length [s] in a guess continued from a takeoff of both feet at once:
+# short enough that the states hardly move through it.
+CONTINUED_PHASE = 1e-3
+
+
+def staggered_guess(tr, both, order: float, length: float = CONTINUED_PHASE) -> Guess:
+    """A guess for ``tr``'s two stance phases from ``both``, a solution of the program in
+    which both feet leave together on the same first mesh: its first phase as solved,
+    then a later phase of ``length`` s in which the foot of ``order`` (1: the
+    hind foot, 0: the front foot) keeps the force it had at takeoff and the other carries
+    none, the states carried on at their takeoff accelerations."""
+    n, k0, k1 = tr.n, tr.phase_intervals[0], tr.phase_intervals[1]
+    free = list(tr.task.free_coordinates)
+    takeoff = np.asarray(both.states, float)[:, -1]
+    accel_0 = np.asarray(both.extra["accelerations_0"], float)
+    last = np.zeros(n)
+    last[free] = accel_0[:, k0]
+
+    def carried(t):
+        return np.concatenate([takeoff[:n] + takeoff[n:] * t + 0.5 * last * t**2,
+                               takeoff[n:] + last * t])
+
+    times = tr.fractions(1) * length
+    states = np.hstack([both.states, np.column_stack([carried(t) for t in times[1:]])])
+    midpoints = np.hstack([both.extra["midpoints"], np.column_stack(
+        [carried(0.5 * (a + b)) for a, b in zip(times[:-1], times[1:])])])
+    controls = np.hstack([both.controls, np.repeat(both.controls[:, -1:], k1, axis=1)])
+    points = 2 * k1 + 1
+    forces_0 = np.asarray(both.extra["forces_0"], float)
+    kept = slice(tr.rows * (0 if order == 1.0 else 1), tr.rows * (1 if order == 1.0 else 2))
+    forces_1 = np.zeros((forces_0.shape[0], points))
+    forces_1[kept] = forces_0[kept, k0][:, None]
+    first = float(np.ravel(both.extra["durations"])[0])
+    extra = {"durations": np.array([first, length]), "midpoints": midpoints,
+             "accelerations_0": accel_0, "accelerations_1": np.repeat(
+                 last[free][:, None], points, axis=1),
+             "forces_0": forces_0, "forces_1": forces_1, "sequence": np.array(order)}
+    return Guess(states, controls, first + length, f"{both.start}, staggered",
+                 extra=extra)

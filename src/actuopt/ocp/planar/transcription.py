@@ -20,6 +20,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from actuopt.config.planar import LEG_NAMES
 from actuopt.ocp.planar.task import Phase, PlanarTask
 from actuopt.ocp.transcription.base import Guess, RawSolution, Transcription
 
@@ -28,11 +29,26 @@ from actuopt.ocp.transcription.base import Guess, RawSolution, Transcription
 # damped): a few stance mesh intervals, slow enough for the mesh to resolve.
 CONTACT_RATE = 20.0
 
+# In a phase where a foot may be lifted, the constraints that only a lifted foot or only
+# a sticking one needs are relaxed for the other by these margins [N, m]: a lifted foot's
+# force is zero, so its cone (``Fz >= 0``, ``|Fx| <= mu Fz``) would hold only on its apex,
+# and a sticking foot's height is zero, so ``z >= 0`` would hold only on its edge; either
+# leaves the barrier method no interior. At a solution every weight is 0 or 1 and each
+# foot keeps exactly its own constraints. Without them, the front-first takeoff of the
+# half-robot took 2244 iterations at (5, 5) (bench/HISTORY.md).
+LIFTED_CONE_MARGIN = 1.0
+STICKING_HEIGHT_MARGIN = 0.01
+
 
 def graded_fractions(intervals: int, ratio: float) -> np.ndarray:
     """Node fractions of a phase, its first interval ``ratio`` times its last."""
     widths = np.linspace(ratio, 1.0, intervals)
     return np.concatenate([[0.0], np.cumsum(widths) / widths.sum()])
+
+
+def _with_sequence(guess: Guess, order: float) -> Guess:
+    return Guess(guess.states, guess.controls, guess.stance_time, guess.name,
+                 guess.multipliers, dict(guess.extra, sequence=np.array(order)))
 
 
 class PlanarTranscription(Transcription):
@@ -193,7 +209,7 @@ class PlanarTranscription(Transcription):
         dynamics = ca.Function("dynamics", [x, a, u, f, w, p],
                                [ca.vertcat(residual[list(free)], *contact)])
         feet = model.points(q, mp)[1, [3 * i + 2 for i in range(task.legs)]].T
-        lifted = ca.Function("lifted", [x, w, p], [(1 - w) * feet])
+        lifted = ca.Function("lifted", [x, w, p], [feet + STICKING_HEIGHT_MARGIN * w])
         return dynamics, lifted
 
     def _add_phase(self, k: int, phase: Phase):
@@ -234,8 +250,14 @@ class PlanarTranscription(Transcription):
         else:
             self._add_map(task.motor_slacks, [inner, ca.horzcat(u[:, 1:], um)])
         self._add_map(lambda xx, _, pp: task.state_slacks(xx, pp), [inner, ca.horzcat(u[:, 1:], um)])
-        self._add_map(lambda xx, ff, pp: task.cone_slacks(ff, pp), [xs, f])
-        if not all(isinstance(v, int) and v == 1 for v in self.weights(phase)):
+        cone = self._slacks(lambda xx, ff, pp: task.cone_slacks(ff, pp), [xs, f])
+        if not self._all_sticking(phase):
+            per_foot = (1 if task.frictionless else 3)
+            margin = ca.vertcat(*[ca.repmat(LIFTED_CONE_MARGIN * (1 - wi), per_foot, 1)
+                                  for wi in self.weights(phase)])
+            cone = cone + ca.repmat(margin, 1, points)
+        opti.subject_to(ca.vec(cone) >= 0)
+        if not self._all_sticking(phase):
             opti.subject_to(ca.vec(lifted.map(2 * intervals)(
                 inner, ca.repmat(w, 1, 2 * intervals), self.p)) >= 0)
         normal = f if task.frictionless else f[1::2, :]
@@ -246,13 +268,20 @@ class PlanarTranscription(Transcription):
         columns.append(total[:, intervals])
         return ca.horzcat(*columns)
 
-    def _add_map(self, build, columns):
-        """``build(x, second, p) >= 0`` at each column of ``columns`` (x and a second input)."""
+    def _all_sticking(self, phase: Phase) -> bool:
+        return all(isinstance(v, int) and v == 1 for v in self.weights(phase))
+
+    def _slacks(self, build, columns):
+        """``build(x, second, p)`` at each column of ``columns`` (x and a second input)."""
         xs = ca.SX.sym("x", columns[0].shape[0])
         other = ca.SX.sym("o", columns[1].shape[0])
         ps = ca.SX.sym("p", len(self.parameter_names))
         slack = ca.Function("slack", [xs, other, ps], [build(xs, other, ps)])
-        self.opti.subject_to(ca.vec(slack.map(columns[0].shape[1])(*columns, self.p)) >= 0)
+        return slack.map(columns[0].shape[1])(*columns, self.p)
+
+    def _add_map(self, build, columns):
+        """``build(x, second, p) >= 0`` at each column of ``columns`` (x and a second input)."""
+        self.opti.subject_to(ca.vec(self._slacks(build, columns)) >= 0)
 
     def torque_rate_integral(self):
         """The squared torque rate relative to each joint's peak torque, over the stance."""
@@ -288,21 +317,65 @@ class PlanarTranscription(Transcription):
         return values
 
     def solve(self, parameters: np.ndarray, guess: Guess) -> RawSolution:
-        """Solve one design from ``guess``; a guess without a sequence (a cold start of the
-        program's own choice of order) is solved once with each order, the better kept."""
+        """Solve one design from ``guess``. A cold start of a staggered takeoff (a guess
+        without a sequence) first solves the takeoff of both feet at once from the same
+        start, then the configured order, or each order for ``contact_sequence = "auto"``,
+        from that takeoff (:func:`~actuopt.ocp.planar.guess.staggered_guess`), and keeps
+        the best. From the start's own guess, the hind-last order stopped at 0.6407 m, below
+        the takeoff of both at once, and the front-last order had not converged in 5 min
+        at (5, 5); from the takeoff it converged to a higher jump (docs/findings.md).
+        Where no order converges but the takeoff did, the answer is that takeoff, its
+        later phase of length zero (a foot that stays on gains nothing)."""
         if not self.switching or "sequence" in guess.extra:
             return super().solve(parameters, guess)
-        runs = []
-        for order in (1.0, 0.0):
-            extra = dict(guess.extra, sequence=np.array(order))
-            runs.append(super().solve(parameters, Guess(guess.states, guess.controls,
-                                                        guess.stance_time, guess.name,
-                                                        guess.multipliers, extra)))
+        from actuopt.ocp.planar.guess import staggered_guess
+
+        orders = ((float(self.task.unpack(parameters)["sequence"]),)
+                  if self.task.fixed_sequence else (1.0, 0.0))
+        together = self.simultaneous()  # the start's own guess, on that program's mesh
+        both = together.solve(parameters, together.initial_guess(guess.name, parameters))
+        guesses = [staggered_guess(self, both, order) if both.usable
+                   else _with_sequence(guess, order) for order in orders]
+        runs = [Transcription.solve(self, parameters, g) for g in guesses]
         good = [r for r in runs if r.usable]
-        best = max(good, key=lambda r: r.objective) if good else runs[-1]
-        best.iterations = sum(max(r.iterations, 0) for r in runs)
-        best.solve_time = sum(r.solve_time for r in runs)
+        if good:
+            best = max(good, key=lambda r: r.objective)
+        elif both.usable:  # no foot gains by staying: the takeoff of both at once
+            best = self.embedded(both, parameters)
+        else:
+            best = runs[-1]
+        best.iterations = sum(max(r.iterations, 0) for r in [both, *runs])
+        best.solve_time = sum(r.solve_time for r in [both, *runs])
         return best
+
+    def embedded(self, both: RawSolution, parameters) -> RawSolution:
+        """``both`` (a takeoff of both feet at once) as a solution of this program: its
+        later phase of length zero."""
+        from actuopt.ocp.planar.guess import staggered_guess
+
+        p = np.asarray(parameters, float)
+        guess = staggered_guess(self, both, 1.0, length=0.0)
+        states, controls, stance_time, objective, force, *extra = self._unpack(
+            self._pack(*self.initial_values(guess, p)), p)
+        return RawSolution(
+            success=both.success, status=f"{both.status} (both feet at once)",
+            iterations=both.iterations, solve_time=both.solve_time,
+            objective=float(objective), states=np.asarray(states).reshape(self.states.shape),
+            controls=np.asarray(controls).reshape(self.controls.shape),
+            stance_time=float(stance_time), ground_force=np.asarray(force).ravel(),
+            multipliers=None, start=both.start,
+            extra={name: np.asarray(v) for name, v in zip(self._extra_names, extra)},
+            cost=both.cost)
+
+    def simultaneous(self) -> "PlanarTranscription":
+        """The program of the same task with both feet leaving together (built once)."""
+        if getattr(self, "_simultaneous", None) is None:
+            config = self.task.config
+            names = tuple(LEG_NAMES[self.task.legs])
+            task = config.task.model_copy(update={"contact_sequence": (names,)})
+            self._simultaneous = PlanarTranscription(
+                PlanarTask(config.model_copy(update={"task": task})))
+        return self._simultaneous
 
     def initial_guess(self, kind: str, parameters) -> Guess:
         from actuopt.ocp.planar.guess import planar_guess
