@@ -140,3 +140,16 @@ def grid_region(config, hips, knees=None):
     best = solved["height_m"].max()
     near = solved[solved["height_m"] >= 0.99 * best]
     return best, near
+
+
+# The planar base's tests: every start; the landing is not under test. The preset's 40
+# intervals: on 24 the held frictionless monoped at (5, 5) found a plan its replay did
+# not reproduce.
+COARSE = ['task.landing="none"', 'solver.starts=["extension", "countermovement"]']
+
+
+def planar(*overrides, preset="mini-cheetah-planar"):
+    """A planar configuration with :data:`COARSE` and ``overrides``."""
+    from actuopt import load_config
+
+    return load_config(preset, overrides=[*COARSE, *overrides])

@@ -12,12 +12,9 @@ from actuopt import JumpProblem, load_config
 from actuopt.check.resimulate import resimulate
 from actuopt.ocp.planar.task import PlanarTask
 
-from helpers import actuopt_in_process, assert_one_line_exit_2
+from helpers import COARSE, actuopt_in_process, assert_one_line_exit_2, planar
 
 PLANAR = ["--preset", "mini-cheetah-planar", "--hip", "5", "--knee", "5"]
-# Every start; the landing is not under test. The preset's 40 intervals: on 24 the held
-# frictionless monoped at (5, 5) found a plan its replay did not reproduce.
-COARSE = ['task.landing="none"', 'solver.starts=["extension", "countermovement"]']
 
 
 @pytest.mark.parametrize("args, message", [
@@ -34,10 +31,6 @@ def test_bad_planar_input_is_one_line_exit_2(capsys, tmp_path, args, message):
                                            str(tmp_path / "out"), cwd=tmp_path)
     assert_one_line_exit_2(status, stderr, message)
     assert list(tmp_path.iterdir()) == []
-
-
-def planar(*overrides, preset="mini-cheetah-planar"):
-    return load_config(preset, overrides=[*COARSE, *overrides])
 
 
 def forces(result):
@@ -155,25 +148,6 @@ def test_a_rail_configuration_on_the_planar_base_solves():
 
 
 @pytest.mark.slow
-def test_the_readme_answer_off_the_rail():
-    """README: the 2DoF preset's leg on the free body, at `optimize`'s answer (4.54,
-    4.95), 0.6552 m with the friction cone and the pitch at touchdown binding; as built
-    (6, 9.33) 0.4554 m."""
-    config = load_config("mini-cheetah-2dof", overrides=['leg.base="planar"',
-                                                         'task.landing="none"'])
-    problem = JumpProblem(config)
-    best = problem.solve(4.538589, 4.954993)
-    assert best.check.passed_by, best.check.check_note
-    assert best.height_m == pytest.approx(0.6552, abs=5e-4)
-    assert best.planar.friction_ratio == pytest.approx(config.ground.friction, rel=1e-3)
-    assert abs(best.planar.touchdown_pitch_deg) == pytest.approx(
-        config.task.landing_pitch_deg, rel=1e-3)
-    built = problem.solve(6.0, 9.33)
-    assert built.check.passed_by and built.height_m == pytest.approx(0.4554, abs=5e-4)
-    assert built.height_m < best.height_m
-
-
-@pytest.mark.slow
 def test_the_drawn_flight_lands_at_the_replayed_pitch(monoped, tmp_path):
     """The figures' flight (the takeoff pose held, turned about the CoM at the takeoff
     angular momentum) starts from the plan's last outline and lands at the pitch the
@@ -249,36 +223,3 @@ def test_the_touchdown_holds_the_flight_and_sticks_or_says_it_slides(monoped):
     assert ("gearbox_overload" in landed.row()["flags"]) == (part.touchdown_input_torque_margin_nm < 0)
 
 
-@pytest.mark.slow
-def test_the_monoped_jumps_furthest_towards_its_knees():
-    """`task.travel = "backward"`: the distance towards the side the knees point to. With
-    the presets' joint limits the monoped at (5, 5) goes 1.112 m that way, checked, its
-    foot's force on the cone's edge and the pitch at touchdown on its bound; the goal's
-    value is the travel with its sign turned."""
-    config = planar('task.goal="distance"', 'task.travel="backward"')
-    result = JumpProblem(config).solve(5, 5)
-    assert result.check.passed_by, result.check.check_note
-    part = result.planar
-    assert result.height_m == -part.distance_m
-    assert result.height_m == pytest.approx(1.1123, abs=5e-4)
-    assert part.friction_ratio == pytest.approx(config.ground.friction, rel=1e-3)
-    assert abs(part.touchdown_pitch_deg) == pytest.approx(config.task.landing_pitch_deg, rel=1e-3)
-
-
-@pytest.mark.slow
-def test_the_readme_distance_answer():
-    """README: the monoped's distance towards its knees is best at `optimize`'s (6.33,
-    5.08), 1.1127 m; the height's optimum (4.15, 4.83) goes 1.1111 m, 0.1% short; the
-    distance's optimum jumps 0.5548 m high, 5% below the height's best 0.5849 m."""
-    backward = JumpProblem(planar('task.goal="distance"', 'task.travel="backward"',
-                                  preset="mini-cheetah-planar"))
-    best = backward.solve(6.327462, 5.080112)
-    assert best.check.passed_by, best.check.check_note
-    assert best.height_m == pytest.approx(1.1127, abs=5e-4)
-    at_height_optimum = backward.solve(4.145, 4.828)
-    assert at_height_optimum.check.passed_by
-    assert 0.99 * best.height_m < at_height_optimum.height_m < best.height_m
-    height = JumpProblem(load_config("mini-cheetah-planar", overrides=[
-        'task.landing="none"'])).solve(6.327462, 5.080112)
-    assert height.check.passed_by
-    assert height.height_m == pytest.approx(0.5548, abs=5e-4)
