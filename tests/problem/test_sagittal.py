@@ -152,7 +152,7 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     it has left. `"auto"` reaches it from the takeoff of both feet at once (about 1300
     iterations); here the solve starts from that answer, stored without its multipliers
     (`tests/data/sagittal_front_last_5_5.npz`), and must converge, pass the check and
-    beat the simultaneous takeoff solved here."""
+    beat the simultaneous takeoff solved here; so must this order's optimum."""
     overrides = ['task.landing="none"', 'solver.starts=["countermovement"]']
     _, both_at_once = together
     problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
@@ -175,3 +175,18 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     later = result.trajectory.foot_force_t > first + 1e-9
     assert np.abs(np.vstack([fx[0, later], fz[0, later]])).max() < 1e-6 * weight
     assert np.all(np.abs(fx[1]) <= 0.4 * fz[1] + 0.01 * weight)
+    # README: near this order's optimum (`optimize --hip 3:9 --knee 3:9 --lattice 1`:
+    # 5.58 / 4.23 at 0.8137 m) the height is flat and its branches differ by 0.2%: warm
+    # from (5, 5) in quarter steps towards it, the plan rises to 0.8139 m at (5.43, 4.42),
+    # 11% above both feet at once's optimum (0.7303 m).
+    heights = []
+    for step in (0.25, 0.5, 0.75):
+        hip, knee = 5 + step * 0.579515, 5 - step * 0.774723
+        run = problem.transcription.solve(problem.parameters(hip, knee), run.as_guess())
+        assert run.usable, run.status
+        heights.append(run.objective)
+    assert np.all(np.diff([result.height_m, *heights]) > 0)
+    best = problem.assess(hip, knee, [run])
+    assert best.check.passed_by, best.check.check_note
+    assert best.height_m == pytest.approx(0.8139, abs=5e-4)
+    assert best.height_m > 1.1 * 0.7303
