@@ -48,8 +48,9 @@ class TaskConfig(_Section):
             "`hind`, `front`), every foot down first, each later phase keeping some of "
             "the feet of the one before, then the flight: `[[\"hind\", \"front\"], "
             "[\"hind\"]]` lifts the front foot first. `\"auto\"`: the monoped's one "
-            "stance; for two legs both orders are solved and the better kept (either "
-            "allows a takeoff of both feet at once)."))
+            "stance; for two legs both orders are solved, each from the takeoff of both "
+            "feet at once, and the better kept (minutes a design; either order allows a "
+            "takeoff of both feet at once)."))
     landing_pitch_deg: Positive = Field(15.0, description=(
         "Planar base: the largest pitch at touchdown [deg], with the legs held in their "
         "takeoff pose through a ballistic flight; it bounds the pitch rate at takeoff."))
