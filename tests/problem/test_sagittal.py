@@ -71,14 +71,13 @@ def test_the_torque_speed_figure_draws_both_legs_in_their_pairs_boxes(
 
 
 @pytest.mark.slow
-def test_the_front_leg_takes_its_own_ratios():
+def test_the_front_leg_takes_its_own_ratios(together):
     """`leg.front_ratios` gives the sagittal half-robot's front leg its own gears: the
     design's own ratios there reproduce the unset case exactly, and other ratios reach
     the front joints' motors (their speeds are the joints' times the front ratios, inside
     the front motors' box) and move the answer."""
     overrides = ['task.landing="none"', 'solver.starts=["countermovement"]']
-    config = load_config("mini-cheetah-sagittal", overrides=overrides)
-    shared = JumpProblem(config).solve(5, 5)
+    _, shared = together
     same = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
         *overrides, "leg.front_ratios=[5.0, 5.0]"])).solve(5, 5)
     assert same.height_m == pytest.approx(shared.height_m, rel=1e-9)
