@@ -151,3 +151,10 @@ def random_values(legs: int, rng) -> dict:
         if "ratio" in name:
             values[name] = float(rng.uniform(2, 12))
     return values
+
+
+def parameter_vector(legs: int, values: dict) -> np.ndarray:
+    """The model's parameter vector of ``values`` (a :func:`random_values` draw)."""
+    from actuopt.model.planar import planar_parameters
+
+    return np.array([values[k] for k in planar_parameters(legs)])

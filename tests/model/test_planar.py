@@ -4,9 +4,9 @@ Newton-Euler in NumPy, ``independent_planar.py``), at random states, both layout
 import numpy as np
 import pytest
 
-from actuopt.model.planar import build_planar_model, planar_parameters
+from actuopt.model.planar import build_planar_model
 
-from independent_planar import NewtonEulerBase, random_values
+from independent_planar import NewtonEulerBase, parameter_vector, random_values
 
 SAMPLES = 20
 AGREEMENT = 1e-9  # relative; the two derivations differ by rounding only
@@ -24,7 +24,7 @@ def test_mass_matrix_bias_and_feet_agree_with_newton_euler(legs):
     n = model.n_coordinates
     for _ in range(SAMPLES):
         values = random_values(legs, rng)
-        mp = np.array([values[k] for k in planar_parameters(legs)])
+        mp = parameter_vector(legs, values)
         other = NewtonEulerBase(legs, values)
         q, qd = rng.uniform(-2, 2, n), rng.uniform(-5, 5, n)
         assert relative(np.array(model.mass_matrix(q, mp)), other.mass_matrix(q)) < AGREEMENT
@@ -48,7 +48,7 @@ def test_held_body_on_frictionless_ground_has_the_rails_dynamics():
         values = random_values(1, rng)
         values.update(hip_x_0=0.0, hip_z_0=0.0)
         leg = {name: values.get(f"{name}_0", values.get(name)) for name in PARAMETERS}
-        mp = np.array([values[k] for k in planar_parameters(1)])
+        mp = parameter_vector(1, values)
         angles = [rng.uniform(0.1, 1.4), rng.uniform(1.7, 3.0)]
         rates, torques = rng.uniform(-5, 5, 2), rng.uniform(-20, 20, 2)
         q = np.array([0.0, 0.0, 0.0, *angles])

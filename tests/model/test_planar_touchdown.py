@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from actuopt.model import GRAVITY
-from actuopt.model.planar import build_planar_model, planar_parameters
+from actuopt.model.planar import build_planar_model
 from actuopt.model.planar_touchdown import (feet_impact, flight_duration, held_flight,
                                            landing_impact)
 
-from independent_planar import random_values
+from independent_planar import parameter_vector, random_values
 
 SAMPLES = 10
 
@@ -32,7 +32,7 @@ def test_the_feet_impact_keeps_the_conservation_laws(legs):
     n = model.n_coordinates
     for _ in range(SAMPLES):
         values = random_values(legs, rng)
-        mp = np.array([values[k] for k in planar_parameters(legs)])
+        mp = parameter_vector(legs, values)
         q, qd = rng.uniform(-1.5, 1.5, n), rng.uniform(-3, 3, n)
         out = feet_impact(model, q, qd, mp)
         after = out["rates_after"]
@@ -53,7 +53,7 @@ def test_the_held_flight_keeps_its_momenta_and_its_parabola():
     rng = np.random.default_rng(3)
     model = build_planar_model(1)
     values = random_values(1, rng)
-    mp = np.array([values[k] for k in planar_parameters(1)])
+    mp = parameter_vector(1, values)
     q = rng.uniform(-1, 1, model.n_coordinates)
     qd = rng.uniform(-2, 2, model.n_coordinates)
     qd[1] = 3.0 + abs(qd[1])  # upward
@@ -85,7 +85,7 @@ def test_a_foot_that_cannot_stick_slides_on_its_cone(legs):
     n, mu, seen = model.n_coordinates, 0.3, 0
     for _ in range(40):
         values = random_values(legs, rng)
-        mp = np.array([values[k] for k in planar_parameters(legs)])
+        mp = parameter_vector(legs, values)
         q, qd = rng.uniform(-1.5, 1.5, n), rng.uniform(-3, 3, n)
         out = landing_impact(model, q, qd, mp, mu)
         if not out["sliding"].any() or np.any(out["impulse"][:, 1] < 0):
