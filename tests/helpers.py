@@ -130,6 +130,14 @@ class Page:
     def path_speeds(self) -> list:
         return self.page.evaluate("() => document.getElementById('torque-speed-hip').data.at(-1).x")
 
+    def section_headings(self) -> list[str]:
+        return self.page.eval_on_selector_all("section h2", "hs => hs.map(h => h.textContent)")
+
+    def embedded_figures_loaded(self) -> list[bool]:
+        """Per embedded figure of a section (landing, free body): whether it has loaded."""
+        return self.page.eval_on_selector_all(
+            "img.embedded-figure", "images => images.map(i => i.complete && i.naturalWidth > 100)")
+
 
 def grid_region(config, hips, knees=None):
     """The best design of a 0.5-step grid and the bounding box of its designs within 1%."""

@@ -467,10 +467,9 @@ def test_a_landing_sweep_report_in_chromium(browser, tmp_path):
     result = run_sweep(config, [5.0, 9.0], [5.0, 9.0], workers=1)
     write_sweep(result, tmp_path, figures=True)
     page = Page(browser, tmp_path / "report.html")
-    headings = page.page.eval_on_selector_all("section h2", "hs => hs.map(h => h.textContent)")
+    headings = page.section_headings()
     assert "Landing" in headings
-    loaded = page.page.eval_on_selector_all(
-        "img.embedded-figure", "images => images.map(i => i.complete && i.naturalWidth > 100)")
+    loaded = page.embedded_figures_loaded()
     assert len(loaded) == 4 and all(loaded)  # three figures and the animation
     assert page.page.inner_text("#detail-title").endswith("land its own jump")
     assert page.plots()["landing-pad"] > 0
@@ -503,10 +502,9 @@ def test_a_planar_sweep_report_in_chromium(browser, tmp_path):
     result = run_sweep(config, [5.0], [5.0], workers=1)
     write_sweep(result, tmp_path, figures=True)
     page = Page(browser, tmp_path / "report.html")
-    headings = page.page.eval_on_selector_all("section h2", "hs => hs.map(h => h.textContent)")
+    headings = page.section_headings()
     assert "The free body" in headings
-    loaded = page.page.eval_on_selector_all(
-        "img.embedded-figure", "images => images.map(i => i.complete && i.naturalWidth > 100)")
+    loaded = page.embedded_figures_loaded()
     assert len(loaded) == 3 and all(loaded)  # two figures and the animation
     assert page.plots()["torque-speed-hip"] > 0
     assert page.errors == []
