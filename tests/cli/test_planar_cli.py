@@ -4,8 +4,11 @@ solution.json from which the plan can be replayed."""
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 
+from actuopt import load_config
+from actuopt.output.series import read_series
 from helpers import actuopt_in_process
 
 
@@ -60,7 +63,8 @@ def test_solve_for_distance_says_distance_and_is_the_ballistic_range(capsys, tmp
 @pytest.mark.slow
 def test_a_planar_sweep_draws_the_body_and_its_cones(capsys, tmp_path):
     """The sweep's figures of a planar design are the body's (snapshots, animation) and
-    its foot's friction cone, not the rail's leg, and the report embeds them."""
+    its foot's friction cone, not the rail's leg, and the report embeds them and its
+    own animation's outlines."""
     out = tmp_path / "out"
     status, _, stderr = actuopt_in_process(
         capsys, "sweep", "--preset", "mini-cheetah-planar", "--hip", "5:5:1", "--knee",
@@ -72,3 +76,27 @@ def test_a_planar_sweep_draws_the_body_and_its_cones(capsys, tmp_path):
     page = (out / "report.html").read_text()
     assert '"planar":{"friction":0.4,"goal":"height","figures":[{"title":' in page
     assert page.count('"mime":"image/png"') >= 2 and '"mime":"image/gif"' in page
+    assert '"pose_series":{' in page
+    # The report's animation (series.npz's pose block): the outline from the start to the
+    # touchdown, when the CoM is back at its takeoff height, 2 vz / g after the stance;
+    # the body's box and each link keep their lengths in every frame, the flight's
+    # included (within the 12-bit quantization, 1 mm here).
+    config = load_config("mini-cheetah-planar")
+    row = pd.read_csv(out / "results.csv").iloc[0]
+    values = read_series(out).values(0)
+    t = values["pose_t"]
+    assert t[0] == 0.0
+    flight = 2 * row["takeoff_velocity_mps"] / 9.81
+    assert t[-1] == pytest.approx(row["stance_time_s"] + flight, rel=1e-3)
+    point = [np.array([values[f"pose_x{k}"], values[f"pose_z{k}"]]) for k in range(7)]
+
+    def length(a, b):
+        return np.linalg.norm(point[a] - point[b], axis=0)
+
+    leg, body = config.leg, config.body
+    assert np.allclose(length(0, 1), body.length, atol=1e-3)  # the box's underside
+    assert np.allclose(length(1, 2), 2 * leg.hip_clearance, atol=1e-3)  # its front
+    assert np.allclose(length(4, 5), leg.thigh_length, atol=1e-3)  # hip to knee
+    assert np.allclose(length(5, 6), leg.shank_length, atol=1e-3)  # knee to foot
+    in_flight = t > row["stance_time_s"]
+    assert in_flight.sum() > 10 and point[6][1][in_flight].min() > 0  # the foot off the ground

@@ -61,19 +61,27 @@ def _around(ratios):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", CASES)
 def test_no_design_within_0_2_of_the_optimum_jumps_higher(optima, name):
-    """Every design within +-0.2 of the answer, solved warm from the optimum (and, on a
-    1DoF leg at +-0.2, also alone: every start and continuation), is at most 1e-5
-    (relative) higher: the answer is the highest design, not the best of the height
-    minus the stance-time price, nor a lattice point."""
+    """Every design within +-0.2 of the answer, solved warm from the optimum, is at most
+    1e-5 (relative) higher: the answer is the highest design, not the best of the height
+    minus the stance-time price, nor a lattice point. At the ring's outer points (a 1DoF
+    leg's +-0.2, a 2DoF leg's diagonal corners) every start is solved too, and on a 1DoF
+    leg the design alone as well (every start and continuation), so that no other
+    branch there is higher either."""
     optimum = optima(name)
     ratios = [r for r in optimum.ratios if r is not None]
     config = _config(name)
     problem = JumpProblem(config)
+    warm = (optimum.result.solution.as_guess(),)
     heights = []
     for point in _around(ratios):
         args = (point + [None])[:2]
-        heights.append(problem.solve(*args, warm=optimum.result).height_m)
-        if len(ratios) == 1 and abs(point[0] - ratios[0]) > 0.19:
+        offsets = [abs(a - b) for a, b in zip(point, ratios)]
+        outer = min(offsets) > 0.19 if len(ratios) == 2 else offsets[0] > 0.19
+        starts = None if outer else ()  # None: the configured starts
+        result = problem.assess(*args, problem.attempts(*args, warm, starts))
+        assert result.success, (name, point, result.status)
+        heights.append(result.height_m)
+        if len(ratios) == 1 and outer:
             heights.append(actuopt.solve(config, *args).height_m)
     assert max(heights) <= optimum.height_m * (1 + 1e-5), (name, max(heights), optimum.height_m)
     if name == "body-mass-1.6":

@@ -13,6 +13,12 @@ from actuopt.ocp.planar.task import PlanarTask
 from actuopt.ocp.transcription.base import Guess
 
 
+# The README's answers come from `optimize`, every start at every design; each test
+# solves a design from the start that reaches that answer (the other start comes within
+# 4e-3 m of it, or reaches it too), so as to run the module in half the time.
+START = {kind: f'solver.starts=["{kind}"]' for kind in ("extension", "countermovement")}
+
+
 def forces(result):
     """Each foot's (Fx, Fz) at the plan's nodes and midpoints."""
     return result.trajectory.foot_force_x, result.trajectory.foot_force_z
@@ -99,7 +105,8 @@ def test_the_front_leg_takes_its_own_ratios(together):
 def test_the_readme_answer_of_the_half_robot():
     """README: the sagittal half-robot, both feet leaving together, at `optimize`'s
     answer (5.63, 4.07): 0.7303 m, above the design (5, 5)'s 0.7037 m."""
-    config = load_config("mini-cheetah-sagittal", overrides=['task.landing="none"'])
+    config = load_config("mini-cheetah-sagittal", overrides=[
+        'task.landing="none"', START["extension"]])
     best = JumpProblem(config).solve(5.628115, 4.067336)
     assert best.check.passed_by, best.check.check_note
     assert best.height_m == pytest.approx(0.7303, abs=5e-4)
@@ -111,17 +118,18 @@ def test_the_readme_distance_answer_of_the_half_robot():
     """README: the half-robot jumps furthest forward at `optimize`'s (7.36, 5.12),
     1.5267 m; its height's optimum (5.63, 4.07) goes 5.6% shorter, and the distance's
     optimum jumps 4.8% below the best height: the two goals want different ratios."""
-    landing = 'task.landing="none"'
-    distance = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
-        landing, 'task.goal="distance"']))
-    best = distance.solve(7.358677, 5.123754)
+    def problem(*overrides):
+        return JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
+            'task.landing="none"', *overrides]))
+
+    best = problem('task.goal="distance"', START["extension"]).solve(7.358677, 5.123754)
     assert best.check.passed_by, best.check.check_note
     assert best.height_m == pytest.approx(1.5267, abs=5e-4)
-    at_height_optimum = distance.solve(5.628115, 4.067336)
+    at_height_optimum = problem('task.goal="distance"', START["countermovement"]).solve(
+        5.628115, 4.067336)
     assert at_height_optimum.check.passed_by
     assert at_height_optimum.height_m == pytest.approx(1.4412, abs=5e-4)
-    height = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[landing]))
-    at_distance_optimum = height.solve(7.358677, 5.123754)
+    at_distance_optimum = problem(START["countermovement"]).solve(7.358677, 5.123754)
     assert at_distance_optimum.check.passed_by
     assert at_distance_optimum.height_m == pytest.approx(0.6949, abs=5e-4)
 

@@ -495,16 +495,32 @@ def test_the_page_carries_each_designs_mujoco_replay(sweep_landing_1d):
 
 @pytest.mark.browser
 @pytest.mark.slow
-def test_a_planar_sweep_report_in_chromium(browser, tmp_path):
-    """The free body's section (leg.base = "planar"): the body's snapshots, its foot's
-    cone and the animation shown, and the page's own plots of the design without error."""
-    config = load_config("mini-cheetah-planar", overrides=['solver.starts=["countermovement"]'])
+def test_a_half_robot_sweep_report_in_chromium(browser, tmp_path):
+    """The free body's section (leg.base = "planar", the sagittal half-robot): the body's
+    snapshots, its feet's cones and the animation shown; the design's own plots hold both
+    legs' joints, each in its pair of motors' box, and animate the body and both legs."""
+    from actuopt.ocp.planar.task import PlanarTask
+
+    config = load_config("mini-cheetah-sagittal", overrides=['solver.starts=["countermovement"]'])
     result = run_sweep(config, [5.0], [5.0], workers=1)
     write_sweep(result, tmp_path, figures=True)
     page = Page(browser, tmp_path / "report.html")
-    headings = page.section_headings()
-    assert "The free body" in headings
+    assert "The free body" in page.section_headings()
     loaded = page.embedded_figures_loaded()
     assert len(loaded) == 3 and all(loaded)  # two figures and the animation
-    assert page.plots()["torque-speed-hip"] > 0
+    _check_plots_and_animation(page, {
+        f"torque-speed-{joint}" for joint in ("hip", "knee", "front_hip", "front_knee")})
+    titles, tops = page.page.evaluate("""() => ['hip', 'front_knee'].map(j =>
+        document.getElementById(`torque-speed-${j}`).layout).reduce(([t, y], l) =>
+        [[...t, l.title.text], [...y, l.yaxis.range[1]]], [[], []])""")
+    assert titles == ["hind hip, gear 5", "front knee, gear 5"]
+    box = 2 * PlanarTask(config).motor.joint_side(5.0)["max_torque"]
+    assert tops == pytest.approx([1.15 * box] * 2, rel=1e-6)
+    names = page.page.evaluate(
+        "() => document.getElementById('series-torques').data.map(t => t.name)")
+    assert names == ["hind hip", "hind knee", "front hip", "front knee"]
+    # The animation: the ground, the body's closed box, and each leg's hip, knee and foot.
+    drawn = page.page.evaluate("() => document.getElementById('animation').data"
+                               ".map(t => [t.name, t.x.length])")
+    assert drawn == [["ground", 2], ["body", 5], ["hind leg", 3], ["front leg", 3]]
     assert page.errors == []

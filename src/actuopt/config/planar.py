@@ -21,6 +21,32 @@ if TYPE_CHECKING:
 LEG_NAMES = {1: ("leg",), 2: ("hind", "front")}
 
 
+def legs_per_planar_leg(legs: int) -> int:
+    """How many real legs each planar leg stands for: the half-robot's two are pairs
+    (their masses, inertias, rotors and motor torques doubled); the monoped is one leg."""
+    return 1 if legs == 1 else 2
+
+
+def motors_per_joint(config: "Config") -> int:
+    """Motors at each joint the program drives: two on the half-robot, whose legs are
+    pairs; one on the monoped and the rail."""
+    return legs_per_planar_leg(config.leg.legs) if config.leg.base == "planar" else 1
+
+
+def driven_legs(config: "Config") -> tuple[str, ...]:
+    """The legs whose joints the program drives, by name: one leg ("") on the rail and
+    the monoped; the half-robot's hind and front legs."""
+    return LEG_NAMES[2] if config.leg.base == "planar" and config.leg.legs == 2 else ("",)
+
+
+def leg_gears(config: "Config", hip: float, knee: float | None) -> list[tuple[str, tuple]]:
+    """Each driven leg (:func:`driven_legs`) with its joints' gear ratios: the design's,
+    and the front leg's own where `leg.front_ratios` gives them."""
+    gears = (hip,) if config.leg.dof == 1 else (hip, knee)
+    front = tuple(config.leg.front_ratios or gears)
+    return [(leg, front if leg == "front" else gears) for leg in driven_legs(config)]
+
+
 class BodyConfig(_Section):
     """The free body of the planar base: a box outline with the hips on it."""
 

@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib import animation  # noqa: E402
 
 from actuopt.config import Config  # noqa: E402
+from actuopt.config.planar import leg_gears, motors_per_joint  # noqa: E402
 from actuopt.model import GRAVITY  # noqa: E402
 from actuopt.motor import envelope_polygon  # noqa: E402
 from actuopt.result import WARNING_FLAGS, flagged  # noqa: E402
@@ -116,22 +117,19 @@ def torque_speed(result, config: Config, path):
     task = JumpTask(config)
     motor = task.motor
     names = _joint_names(task.dof)
-    gears = [result.hip_ratio] + ([result.knee_ratio] if task.dof == 2 else [])
-    # The planar half-robot's rows: the hind leg, then the front leg (its own ratios
-    # where `leg.front_ratios` gives them); each planar leg stands for a pair of real
-    # legs, so its joint's box is two motors'.
-    legs = config.leg.legs if config.leg.base == "planar" else 1
-    pair = 2 if legs == 2 else 1
-    rows = [("", gears)] if legs == 1 else [
-        ("hind ", gears), ("front ", list(config.leg.front_ratios or gears))]
+    # A row per leg (the half-robot's hind, then front); a planar leg that stands for a
+    # pair of real legs has two motors at each joint, so its box is theirs.
+    rows = leg_gears(config, result.hip_ratio, result.knee_ratio)
+    pair = motors_per_joint(config)
     fig, axes = plt.subplots(len(rows), len(names), figsize=(6 * len(names), 4.5 * len(rows)),
                              squeeze=False)
     t = np.asarray(result.trajectory.control_t)
     speeds = np.asarray(result.trajectory.control_joint_speed)
     torques = np.asarray(result.trajectory.controls)
-    for row, (leg, leg_gears) in enumerate(rows):
+    for row, (leg, gears) in enumerate(rows):
+        leg = f"{leg} " if leg else ""
         for j, name in enumerate(names):
-            ax, gear, index = axes[row][j], leg_gears[j], row * len(names) + j
+            ax, gear, index = axes[row][j], gears[j], row * len(names) + j
             side = motor.joint_side(gear)
             span_w, span_t = side["max_speed"] * 1.15, pair * side["max_torque"] * 1.15
             ax.add_patch(plt.Rectangle((-span_w, -span_t), 2 * span_w, 2 * span_t,

@@ -1,10 +1,7 @@
 """Figures of a design on the planar base: the body and its legs through the stance and
 the flight (snapshots and an animation), and each foot's force against its friction cone.
 
-The flight is drawn as the program models it (:mod:`actuopt.model.planar_touchdown`):
-the legs held in their takeoff pose, the centre of mass on its parabola until it is
-back at its takeoff height, the whole turning about it at the takeoff angular momentum
-over the pose's pitch inertia.
+The flight is drawn as the program models it (:mod:`actuopt.ocp.planar.poses`).
 """
 
 from __future__ import annotations
@@ -19,61 +16,17 @@ from matplotlib import animation  # noqa: E402
 from actuopt.config import Config  # noqa: E402
 from actuopt.figures.style import save_figure  # noqa: E402
 from actuopt.model import GRAVITY  # noqa: E402
-from actuopt.model.planar_touchdown import flight_duration, held_flight  # noqa: E402
+from actuopt.ocp.planar.poses import flight_poses, jump_duration, poses_at  # noqa: E402
 
 LEG_COLOURS = ("#c2185b", "#1f77b4")  # hind (or the only leg), front
 FEET_NAMES = ("hind", "front")
 
 
-def _task_and_parameters(result, config: Config):
-    from actuopt.ocp.planar.task import PlanarTask
-
-    task = PlanarTask(config)
-    knee = result.knee_ratio if task.dof == 2 else None
-    p = task.parameters(result.hip_ratio, knee)
-    return task, task.model_parameters(p)
-
-
-def _ordered(points: np.ndarray, legs: int) -> np.ndarray:
-    """The model's points (hip, knee, foot per leg, then the body's corners) in the
-    trajectory's outline order: the corners first."""
-    corners = list(range(3 * legs, 3 * legs + 4))
-    return points[:, corners + list(range(3 * legs))]
-
-
-def _takeoff(result):
-    t = result.trajectory
-    q = np.concatenate([[t.body_x[-1], t.body_z[-1], t.pitch[-1]],
-                        np.atleast_2d(t.angles)[:, -1]])
-    qd = np.concatenate([[t.body_vx[-1], t.body_vz[-1], t.pitch_rate[-1]],
-                         np.atleast_2d(t.rates)[:, -1]])
-    return q, qd
-
-
-def flight_poses(result, config: Config, times) -> tuple[list[np.ndarray], float]:
-    """The outline (2 x points, as ``trajectory.outline_x/z``) at each flight time in
-    ``times`` [s after takeoff], and the flight's duration (the CoM back at its takeoff
-    height; 0 without an upward takeoff)."""
-    task, mp = _task_and_parameters(result, config)
-    q, qd = _takeoff(result)
-    poses = [_ordered(np.asarray(task.model.points(held_flight(task.model, q, qd, mp, s)[0],
-                                                    mp)), task.legs) for s in times]
-    return poses, flight_duration(task.model, q, qd, mp)
-
-
 def jump_poses(result, config: Config, fps: int = 30) -> list[np.ndarray]:
     """Outlines through the stance (the plan's nodes, interpolated at ``fps``) and the
     flight, its last the touchdown."""
-    t = result.trajectory
-    times = np.asarray(t.t)
-    xs, zs = np.atleast_2d(t.outline_x), np.atleast_2d(t.outline_z)
-    stance = [np.vstack([[np.interp(s, times, row) for row in xs],
-                         [np.interp(s, times, row) for row in zs]])
-              for s in np.arange(0.0, times[-1], 1.0 / fps)]
-    _, duration = flight_poses(result, config, [])
-    flight = list(np.arange(0.0, duration, 1.0 / fps)) + [duration]
-    poses, _ = flight_poses(result, config, flight)
-    return stance + poses
+    end = jump_duration(result, config)
+    return poses_at(result, config, [*np.arange(0.0, end, 1.0 / fps), end])
 
 
 def _draw(ax, pose: np.ndarray, legs: int, alpha: float = 1.0):

@@ -14,6 +14,11 @@ lands still fits the budget): the pad simulation (its force and input-gear torqu
 with each joint's peak kept as a sample) and the landing stance to rest (its leg points
 for the animation and its input-gear torques). A design without a landing stance has
 its ``landing_t`` all zero.
+
+On the planar base the stance's series hold every driven joint (the half-robot's front
+leg as ``front_hip``, ``front_knee``), and a third block holds each design's outline (the
+body's corners and every leg's hip, knee and foot) at ``POSE_SAMPLES`` times evenly over
+the stance and the flight (:mod:`actuopt.ocp.planar.poses`), for the report's animation.
 """
 
 from __future__ import annotations
@@ -23,20 +28,37 @@ from pathlib import Path
 
 import numpy as np
 
+from actuopt.config.planar import driven_legs
 from actuopt.result import design_key
 
 SAMPLES = 48
 TOUCHDOWN_SAMPLES = 24
+POSE_SAMPLES = 48
 FILE_NAME = "series.npz"
 _FULL_SCALE = 2047  # 12 bits
 POINT_ROWS = ("hip_y", "knee_x", "knee_y", "foot_x")
 
 
-def series_rows(dof: int) -> tuple[str, ...]:
-    """Names of the stored series; leg points are hip, knee and foot in the leg's plane."""
+def series_joints(config) -> tuple[str, ...]:
+    """The joints whose stance series are stored: the leg's hip (and knee), and on the
+    half-robot the front leg's as ``front_hip`` (and ``front_knee``)."""
+    return tuple(("front_" if leg == "front" else "") + joint
+                 for leg in driven_legs(config) for joint in _joints(config.leg.dof))
+
+
+def series_rows(joints: tuple[str, ...]) -> tuple[str, ...]:
+    """Names of the stored series of ``joints`` (:func:`series_joints`); leg points are
+    hip, knee and foot in the leg's plane (the first leg's, on the planar base)."""
     per_joint = tuple(f"{kind}_{joint}" for kind in ("angle", "speed", "torque")
-                      for joint in _joints(dof))
+                      for joint in joints)
     return ("t",) + per_joint + ("ground_force",) + POINT_ROWS
+
+
+def pose_rows(points: int) -> tuple[str, ...]:
+    """Names of the planar outline's series: ``pose_t`` (time from the start), then
+    ``pose_x{k}`` and ``pose_z{k}`` for each of its ``points``."""
+    return (("pose_t",) + tuple(f"pose_x{k}" for k in range(points))
+            + tuple(f"pose_z{k}" for k in range(points)))
 
 
 def touchdown_rows(dof: int) -> tuple[str, ...]:
@@ -64,13 +86,15 @@ class DesignSeries:
     scales: np.ndarray  # (designs, rows) float32: value = code * scale
     codes: np.ndarray  # (designs, rows, samples) int16
     touchdown: "DesignSeries | None" = None  # the same designs' touchdown, where they land
+    poses: "DesignSeries | None" = None  # their outlines, on the planar base
 
     def values(self, index: int) -> dict[str, np.ndarray]:
-        """One design's series (and its touchdown's), decoded."""
+        """One design's series (and its touchdown's and outline's), decoded."""
         decoded = self.codes[index].astype(float) * self.scales[index][:, None]
         values = dict(zip(self.rows, decoded))
-        if self.touchdown is not None:
-            values.update(self.touchdown.values(index))
+        for block in (self.touchdown, self.poses):
+            if block is not None:
+                values.update(block.values(index))
         return values
 
 
@@ -135,22 +159,34 @@ def design_touchdown_rows(result, dof: int, samples: int = TOUCHDOWN_SAMPLES) ->
     return rows
 
 
-def design_rows(result, dof: int, samples: int = SAMPLES) -> np.ndarray:
-    """One solved design's series as an array (rows, samples), in ``series_rows`` order."""
+def design_rows(result, joints: int, samples: int = SAMPLES) -> np.ndarray:
+    """One solved design's series as an array (rows, samples), in ``series_rows`` order
+    (of its first ``joints`` joints)."""
     series = result.trajectory
     t = _resample(np.asarray(series.t, float), samples)
     per_joint = [np.atleast_2d(getattr(series, key))[j] for key in ("angles", "joint_speed", "torque")
-                 for j in range(dof)]
+                 for j in range(joints)]
     force = np.interp(t, series.ground_force_t, series.ground_force)
     points = [series.hip_height, series.knee_x, series.knee_height, series.foot_x]
     return np.vstack([t] + [_resample(row, samples) for row in per_joint] + [force]
                      + [_resample(np.asarray(row, float), samples) for row in points])
 
 
+def design_pose_rows(result, config, samples: int = POSE_SAMPLES) -> np.ndarray:
+    """One planar design's outline as an array (rows, samples), in ``pose_rows`` order:
+    at ``samples`` times evenly from the start to the touchdown."""
+    from actuopt.ocp.planar.poses import jump_duration, poses_at
+
+    times = np.linspace(0.0, jump_duration(result, config), samples)
+    poses = np.stack(poses_at(result, config, times))  # (samples, 2, points)
+    return np.vstack([times, poses[:, 0].T, poses[:, 1].T])
+
+
 def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
     """The compact series of every design of a :class:`~actuopt.sweep.SweepResult`
-    (with their touchdown where the designs land)."""
-    dof = sweep.config.leg.dof
+    (with their touchdown where the designs land, and their outlines on the planar base)."""
+    config = sweep.config
+    dof, joints = config.leg.dof, series_joints(config)
     table = sweep.table
     by_ratios = {design_key(r.hip_ratio, r.knee_ratio): r for r in sweep.results.values()}
     designs = [by_ratios.get(design_key(hip, knee))
@@ -162,12 +198,18 @@ def sweep_series(sweep, samples: int = SAMPLES) -> DesignSeries:
         scales = np.ones((len(designs), len(rows)), np.float32)
         codes = np.zeros((len(designs), len(rows), samples), np.int16)
         for i in np.flatnonzero(solved):
-            scales[i], codes[i] = quantize(rows_of(designs[i], dof, samples))
+            scales[i], codes[i] = quantize(rows_of(designs[i]))
         return DesignSeries(rows, hips, knees, solved, scales, codes)
 
-    series = block(series_rows(dof), samples, design_rows)
-    if sweep.config.lands:
-        series.touchdown = block(touchdown_rows(dof), TOUCHDOWN_SAMPLES, design_touchdown_rows)
+    series = block(series_rows(joints), samples,
+                   lambda r: design_rows(r, len(joints), samples))
+    if config.lands:
+        series.touchdown = block(touchdown_rows(dof), TOUCHDOWN_SAMPLES,
+                                 lambda r: design_touchdown_rows(r, dof))
+    if config.leg.base == "planar":
+        points = 4 + 3 * len(driven_legs(config))  # the body's corners, each leg's 3
+        series.poses = block(pose_rows(points), POSE_SAMPLES,
+                             lambda r: design_pose_rows(r, config))
     return series
 
 
@@ -176,11 +218,15 @@ def _arrays(series: DesignSeries, prefix: str = "") -> dict:
             f"{prefix}codes": series.codes}
 
 
+BLOCKS = ("touchdown", "poses")  # the further blocks, each stored under its prefix
+
+
 def write_series(series: DesignSeries, folder: Path):
-    touchdown = {} if series.touchdown is None else _arrays(series.touchdown, "touchdown_")
+    further = {key: value for name in BLOCKS if getattr(series, name) is not None
+               for key, value in _arrays(getattr(series, name), f"{name}_").items()}
     np.savez_compressed(Path(folder) / FILE_NAME, hip_ratio=series.hip_ratio,
                         knee_ratio=series.knee_ratio, solved=series.solved,
-                        **_arrays(series), **touchdown)
+                        **_arrays(series), **further)
 
 
 def read_series(folder: Path) -> DesignSeries | None:
@@ -195,8 +241,9 @@ def read_series(folder: Path) -> DesignSeries | None:
                                 data[f"{prefix}codes"])
 
         series = block()
-        if "touchdown_rows" in data:
-            series.touchdown = block("touchdown_")
+        for name in BLOCKS:
+            if f"{name}_rows" in data:
+                setattr(series, name, block(f"{name}_"))
     return series
 
 

@@ -23,6 +23,7 @@ def write_sweep_report(folder: Path) -> Path:
     data = sweep_page_data(sweep)
     data["series"] = encode_series(sweep.series)
     data["touchdown_series"] = encode_series(sweep.series.touchdown if sweep.series else None)
+    data["pose_series"] = encode_series(sweep.series.poses if sweep.series else None)
     path = Path(folder) / REPORT_NAME
     path.write_text(render(f"actuopt sweep: {data['facts']['preset']}", data), encoding="utf-8")
     return path

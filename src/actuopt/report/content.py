@@ -22,7 +22,8 @@ from actuopt.motor import envelope_polygon
 from actuopt.report.landing import landing_page_data
 from actuopt.report.planar import planar_page_data
 from actuopt.result import WARNING_FLAGS, Flag, flagged, report_columns, text_columns
-from actuopt.output.series import DesignSeries, read_series, series_index
+from actuopt.config.planar import motors_per_joint
+from actuopt.output.series import DesignSeries, read_series, series_index, series_joints
 
 # A design is within reach of the best when it loses at most this share of height.
 NEAR_BEST = 0.01
@@ -281,6 +282,10 @@ def sweep_page_data(sweep: SweepFolder) -> dict:
         "best": best,
         "table": columns,
         "series_index": index,
+        "joints": list(series_joints(sweep.config)),
+        "front_ratios": (list(sweep.config.leg.front_ratios)
+                         if sweep.config.leg.front_ratios else None),
+        "motors_per_joint": motors_per_joint(sweep.config),
         "envelopes": motor_envelopes(sweep.config),
         "power": copper_loss(sweep.config),
         "landing": landing_page_data(sweep),

@@ -51,6 +51,19 @@ function ratioText(value) { return String(Number(Number(value).toPrecision(6)));
 
 function joints(dof) { return dof === 1 ? ["hip"] : ["hip", "knee"]; }
 
+// The joints the stance's series hold: on the planar half-robot also the front leg's
+// (front_hip, front_knee), each driven by a pair of motors (DATA.motors_per_joint); a
+// folder written before they were stored has the first leg's only.
+function stanceJoints(series) {
+  const names = DATA.joints || joints(DATA.dof);
+  return series ? names.filter(j => series[`speed_${j}`] !== undefined) : names;
+}
+function jointLabel(joint) {
+  if ((DATA.joints || []).length <= DATA.dof) return joint;
+  return joint.startsWith("front_") ? `front ${joint.slice(6)}` : `hind ${joint}`;
+}
+function jointColour(joint) { return STYLE.joints[joint.replace("front_", "")]; }
+
 // ------------------------------------------------------------------ series
 
 // Series arrive as base64(gzip(float32 scales, int16 differences)); see page.py.
@@ -263,10 +276,11 @@ let designSeries = null;
 let animation = null;
 
 function drawDetailSections() {
-  const names = joints(DATA.dof);
+  const names = stanceJoints(null);
   section("Design details", [
     element("p", {id: "detail-title"}),
-    element("h3", {text: "Torque–speed planes (joint side), coloured by time"}),
+    element("h3", {text: "Torque–speed planes (joint side), coloured by time" +
+      (DATA.motors_per_joint > 1 ? `; each joint's box is its ${DATA.motors_per_joint} motors'` : "")}),
     element("p", {class: "note", text: "Shading: the box (torque and speed limits)" +
       (DATA.envelopes[0].line ? ", darker where the voltage band allows too; blue: unattainable." : "; blue: unattainable.")}),
     element("div", {class: "row"}, names.map(j => plotDiv(`torque-speed-${j}`))),
@@ -274,7 +288,8 @@ function drawDetailSections() {
     element("div", {class: "row"}, ["angles", "speeds", "torques", "force", "power"].map(n => plotDiv(`series-${n}`, true))),
     element("p", {class: "note", id: "power-note", text: `Power: mechanical = joint torque × joint speed (solid); ` +
       `${DATA.power.how} (dashed).`}),
-    element("h3", {text: "The jump: stance from the solution, flight by projectile motion" +
+    element("h3", {text: (DATA.pose_series ? "The jump: the body and its legs, stance from the solution, " +
+      "flight with the legs held" : "The jump: stance from the solution, flight by projectile motion") +
       (DATA.landing && DATA.touchdown_series ? ", then the touchdown and the landing stance to rest" : "")}),
     element("div", {class: "controls"}, [
       element("button", {id: "play", type: "button", text: "Play"}),
@@ -294,6 +309,11 @@ function drawDetailSections() {
 }
 
 function gears(i) { return DATA.dof === 1 ? [T.hip_ratio[i]] : [T.hip_ratio[i], T.knee_ratio[i]]; }
+// Each stance joint's gear: the design's, and the front leg's own where leg.front_ratios sets them.
+function jointGears(i) {
+  const own = gears(i);
+  return (DATA.joints || joints(DATA.dof)).length > own.length ? own.concat(DATA.front_ratios || own) : own;
+}
 
 function selectDesign(i) {
   const title = document.getElementById("detail-title");
@@ -315,8 +335,10 @@ function selectDesign(i) {
     const y = DATA.dof === 1 ? [T.height_m[i]] : [T.knee_ratio[i]];
     Plotly.restyle(div, {x: [[T.hip_ratio[i]]], y: [y], customdata: [[i]]}, [last]);
   }
-  joints(DATA.dof).forEach((joint, j) => drawTorqueSpeed(joint, j, gears(i)[j], series));
-  drawTimeSeries(series, gears(i));
+  const names = stanceJoints(null), shown = stanceJoints(series);
+  names.forEach((joint, j) => shown.includes(joint) ? drawTorqueSpeed(joint, j, jointGears(i)[j], series)
+    : emptyPlot(`torque-speed-${joint}`, `no ${jointLabel(joint)} series in this folder (sweep again to draw it)`));
+  drawTimeSeries(series, jointGears(i));
   electricalNote(i);
   setupAnimation(series, T.takeoff_velocity_mps[i]);
   if (DATA.landing) drawDesignLanding(i, series);
@@ -443,10 +465,10 @@ function drawDesignLanding(i, series) {
 }
 
 function drawTorqueSpeed(joint, j, gear, series) {
-  const shape = DATA.envelopes[j];
-  const spanSpeed = 1.15 * shape.max_speed / gear, spanTorque = 1.15 * shape.max_torque * gear;
+  const shape = DATA.envelopes[j % DATA.envelopes.length], motors = DATA.motors_per_joint || 1;
+  const spanSpeed = 1.15 * shape.max_speed / gear, spanTorque = 1.15 * motors * shape.max_torque * gear;
   const polygon = (points, colour, name) => ({type: "scatter", mode: "lines", fill: "toself", name: name,
-    x: points.speed.map(w => w / gear), y: points.torque.map(t => t * gear),
+    x: points.speed.map(w => w / gear), y: points.torque.map(t => motors * t * gear),
     fillcolor: colour, line: {width: 0, color: colour}, hoverinfo: "skip"});
   const traces = [
     {type: "scatter", mode: "lines", fill: "toself", name: "unattainable", fillcolor: STYLE.unattainable,
@@ -457,20 +479,22 @@ function drawTorqueSpeed(joint, j, gear, series) {
   if (shape.line) traces.push(polygon(shape.line, STYLE.line, "with the voltage band"));
   traces.push({type: "scatter", mode: "lines+markers", name: "path", x: series[`speed_${joint}`],
     y: series[`torque_${joint}`], line: {color: "#777", width: 1},
-    marker: {color: series.t, colorscale: STYLE.time_scales[joint], size: 7,
+    marker: {color: series.t, colorscale: STYLE.time_scales[joint.replace("front_", "")], size: 7,
       colorbar: {title: {text: "time [s]"}, x: 1.02}},
     hovertemplate: "speed %{x:.2f} rad/s<br>torque %{y:.2f} N·m<br>t %{marker.color:.3f} s<extra></extra>"});
+  const label = jointLabel(joint);
   Plotly.react(`torque-speed-${joint}`, traces, {
-    title: {text: `${joint}, gear ${gear}`}, showlegend: true, legend: {orientation: "h", y: -0.25},
-    xaxis: {title: {text: `${joint} speed [rad/s, joint side]`}, range: [-spanSpeed, spanSpeed], zeroline: true},
-    yaxis: {title: {text: `${joint} torque [N·m, joint side]`}, range: [-spanTorque, spanTorque], zeroline: true},
+    title: {text: `${label}, gear ${gear}`}, showlegend: true, legend: {orientation: "h", y: -0.25},
+    xaxis: {title: {text: `${label} speed [rad/s, joint side]`}, range: [-spanSpeed, spanSpeed], zeroline: true},
+    yaxis: {title: {text: `${label} torque [N·m, joint side]`}, range: [-spanTorque, spanTorque], zeroline: true},
     margin: {t: 40}}, PLOT_CONFIG);
 }
 
 function drawTimeSeries(series, gearRatios) {
-  const names = joints(DATA.dof);
-  const perJoint = (prefix, scale = 1) => names.map(joint => ({type: "scatter", mode: "lines", name: joint,
-    x: series.t, y: series[`${prefix}_${joint}`].map(v => v * scale), line: {color: STYLE.joints[joint]}}));
+  const names = stanceJoints(series), motors = DATA.motors_per_joint || 1;
+  const style = joint => ({color: jointColour(joint), dash: joint.startsWith("front_") ? "dot" : "solid"});
+  const perJoint = (prefix, scale = 1) => names.map(joint => ({type: "scatter", mode: "lines", name: jointLabel(joint),
+    x: series.t, y: series[`${prefix}_${joint}`].map(v => v * scale), line: style(joint)}));
   const layout = (title, unit) => ({title: {text: title}, margin: {t: 35, b: 40},
     xaxis: {title: {text: "time in stance [s]"}}, yaxis: {title: {text: unit}},
     legend: {orientation: "h", y: -0.45}});
@@ -483,11 +507,12 @@ function drawTimeSeries(series, gearRatios) {
   names.forEach((joint, j) => {
     const torque = series[`torque_${joint}`], speed = series[`speed_${joint}`];
     const mechanical = torque.map((tau, k) => tau * speed[k]);
-    const loss = torque.map(tau => DATA.power.coefficient * (tau / gearRatios[j]) ** 2);
-    power.push({type: "scatter", mode: "lines", name: `${joint} mechanical`, x: series.t, y: mechanical,
-      line: {color: STYLE.joints[joint]}});
-    power.push({type: "scatter", mode: "lines", name: `${joint} electrical` + (DATA.power.estimate ? " (estimate)" : ""),
-      x: series.t, y: mechanical.map((p, k) => p + loss[k]), line: {color: STYLE.joints[joint], dash: "dash"}});
+    // Each of the joint's motors carries 1/motors of its torque: the copper loss of them all.
+    const loss = torque.map(tau => motors * DATA.power.coefficient * (tau / motors / gearRatios[j]) ** 2);
+    power.push({type: "scatter", mode: "lines", name: `${jointLabel(joint)} mechanical`, x: series.t, y: mechanical,
+      line: style(joint)});
+    power.push({type: "scatter", mode: "lines", name: `${jointLabel(joint)} electrical` + (DATA.power.estimate ? " (estimate)" : ""),
+      x: series.t, y: mechanical.map((p, k) => p + loss[k]), line: {color: jointColour(joint), dash: "dash"}});
   });
   Plotly.react("series-power", power, layout("power", "W"), PLOT_CONFIG);
 }
@@ -531,8 +556,48 @@ function jumpFrames(series, takeoffVelocity) {
   return frames;
 }
 
+// On the planar base: the stored outline (the body's four corners, then each leg's hip,
+// knee and foot) from the start to the touchdown, the flight as the program models it.
+function planarFrames(series) {
+  const points = Object.keys(series).filter(key => /^pose_x\d+$/.test(key)).length;
+  const times = series.pose_t, stanceEnd = series.t[series.t.length - 1];
+  const end = times[times.length - 1], frames = [];
+  const chain = (ids, t) => [ids.map(k => interpolate(times, series[`pose_x${k}`], t)),
+    ids.map(k => interpolate(times, series[`pose_z${k}`], t))];
+  const legs = [];
+  for (let first = 4; first + 2 < points; first += 3) legs.push([first, first + 1, first + 2]);
+  for (let t = 0; t <= end + 1e-9; t += 1 / FPS) {
+    frames.push({t: t, phase: t > stanceEnd ? "flight" : "stance",
+      lines: [chain([0, 1, 2, 3, 0], t), ...legs.map(ids => chain(ids, t))]});
+  }
+  return frames;
+}
+
+function setupPlanarAnimation(series) {
+  const frames = planarFrames(series);
+  const xs = frames.flatMap(f => f.lines.flatMap(line => line[0]));
+  const zs = frames.flatMap(f => f.lines.flatMap(line => line[1]));
+  const left = Math.min(...xs) - 0.1, right = Math.max(...xs) + 0.1;
+  animation = {frames: frames, frame: 0, playing: false, last: null};
+  document.getElementById("time-slider").max = String(frames.length - 1);
+  const colours = [jointColour("hip"), jointColour("knee")];
+  Plotly.react("animation", [
+    {type: "scatter", mode: "lines", x: [left, right], y: [0, 0], line: {color: "#555"}, hoverinfo: "skip", name: "ground"},
+    {type: "scatter", mode: "lines", x: frames[0].lines[0][0], y: frames[0].lines[0][1], name: "body",
+      line: {color: "#333", width: 3}},
+    ...frames[0].lines.slice(1).map((line, k) => ({type: "scatter", mode: "lines+markers", x: line[0], y: line[1],
+      name: frames[0].lines.length > 2 ? ["hind leg", "front leg"][k] : "leg",
+      line: {color: colours[k], width: 5}, marker: {size: 8}})),
+  ], {showlegend: true, legend: {orientation: "h", y: -0.2}, margin: {t: 10}, height: 480,
+    xaxis: {range: [left, right], title: {text: "x [m], forward"}},
+    yaxis: {range: [Math.min(0, ...zs) - 0.05, Math.max(...zs) + 0.05], title: {text: "z [m]"}, scaleanchor: "x"}},
+    PLOT_CONFIG);
+  showFrame(0);
+}
+
 function setupAnimation(series, takeoffVelocity) {
   stopPlaying();
+  if (series.pose_t) { setupPlanarAnimation(series); return; }
   const frames = jumpFrames(series, takeoffVelocity);
   const top = Math.max(...frames.map(f => Math.max(...f.y))) + 0.05;
   const reach = Math.max(...frames.map(f => Math.max(...f.x.map(Math.abs)))) + 0.1;
@@ -558,7 +623,9 @@ let cursorDrawn = 0;
 function showFrame(index) {
   const frame = animation.frames[index];
   animation.frame = index;
-  Plotly.restyle("animation", {x: [frame.x, [frame.x[0]]], y: [frame.y, [frame.y[0]]]}, [1, 2]);
+  const lines = frame.lines || [[frame.x, frame.y], [[frame.x[0]], [frame.y[0]]]];  // the rail: leg, body
+  Plotly.restyle("animation", {x: lines.map(line => line[0]), y: lines.map(line => line[1])},
+    lines.map((_, k) => k + 1));
   document.getElementById("time-slider").value = String(index);
   document.getElementById("time-label").textContent = `t = ${frame.t.toFixed(3)} s (${frame.phase}` +
     (frame.phase === "landing" ? `, ${frame.since.toFixed(3)} s after touchdown)` : ")");
@@ -791,8 +858,9 @@ async function start() {
     drawPlanar();
     drawDetailSections();
     drawParameters(DATA.facts);
-    const jump = await decodeSeries(DATA.series), touchdown = await decodeSeries(DATA.touchdown_series);
-    designSeries = jump && touchdown ? index => Object.assign(jump(index), touchdown(index)) : jump;
+    const blocks = [await decodeSeries(DATA.series), await decodeSeries(DATA.touchdown_series),
+      await decodeSeries(DATA.pose_series)].filter(Boolean);
+    designSeries = blocks.length ? index => Object.assign({}, ...blocks.map(block => block(index))) : null;
     if (DATA.best !== null) selectDesign(DATA.best);
   }
   document.body.dataset.ready = "true";  // for tests and screenshots

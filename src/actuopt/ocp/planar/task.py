@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from actuopt.config import Config
-from actuopt.config.planar import LEG_NAMES, body_values
+from actuopt.config.planar import LEG_NAMES, body_values, legs_per_planar_leg
 from actuopt.config.ranges import joint_ratios
 from actuopt.model import GRAVITY
 from actuopt.model.planar import BODY_COORDINATES, PlanarModel, build_planar_model
@@ -167,7 +167,7 @@ class PlanarTask:
         hip, knee = joint_ratios(self.dof, hip, knee)
         leg, task, motor = self.config.leg, self.config.task, self.motor
         body = body_values(self.config)
-        pair = 1 if self.legs == 1 else 2
+        pair = legs_per_planar_leg(self.legs)
         inertial = leg.inertial_values(self.config.motor.actuator_mass())
         gained = inertial["body_mass"] - leg.body_mass  # per real leg, at its hip
         front = leg.front_ratios or (hip, knee)
