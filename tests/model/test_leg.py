@@ -156,7 +156,7 @@ def test_compact_dynamics_keep_the_hessian_short():
     from actuopt.problem.jump import transcription_for
 
     tr = transcription_for(load_config("seed-1dof"))
-    operations = tr._warm.get_function("nlp_hess_l").n_instructions()
+    operations = tr._solvers.get("warm").get_function("nlp_hess_l").n_instructions()
     assert operations < 500 * tr.intervals
 
 

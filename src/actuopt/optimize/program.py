@@ -20,7 +20,7 @@ import numpy as np
 
 from actuopt.errors import ActuoptError
 from actuopt.ocp.transcription import Guess, RawSolution, Transcription
-from actuopt.ocp.transcription.base import solve_in_turn
+from actuopt.ocp.transcription.base import SolverPair, solve_in_turn
 
 
 @dataclass
@@ -92,21 +92,8 @@ class FreeProgram:
                                   warm_start_mult_bound_push=1e-5)
         # Each built where its turn first comes (a cold start without multipliers, a warm
         # start that failed): building one expands the whole program.
-        self._warm_solver = self._cold_solver = None
-
-    @property
-    def _warm(self):
-        if self._warm_solver is None:
-            self._warm_solver = ca.nlpsol("free_warm", "ipopt", self.nlp,
-                                          dict(self._plugin, ipopt=self._warm_options))
-        return self._warm_solver
-
-    @property
-    def _cold(self):
-        if self._cold_solver is None:
-            self._cold_solver = ca.nlpsol("free_cold", "ipopt", self.nlp,
-                                          dict(self._plugin, ipopt=self._ipopt))
-        return self._cold_solver
+        self._solvers = SolverPair("free_", self.nlp, self._plugin, self._ipopt,
+                                   self._warm_options)
 
     def parameters_at(self, values, parameters) -> np.ndarray:
         """The fixed program's parameter vector with the free entries set to ``values``."""
@@ -137,9 +124,9 @@ class FreeProgram:
         n_extra = len(extra_lo)
         attempts = []
         if guess.multipliers is not None:
-            attempts.append((lambda: self._warm, np.concatenate(
+            attempts.append((lambda: self._solvers.get("warm"), np.concatenate(
                 [np.zeros(self.k), guess.multipliers, np.zeros(n_extra)])))
-        attempts.append((lambda: self._cold, np.zeros(self.k + self.ng + n_extra)))
+        attempts.append((lambda: self._solvers.get("cold"), np.zeros(self.k + self.ng + n_extra)))
         started = time.perf_counter()
         out, stats, iterations, _ = solve_in_turn(attempts, x0, p, lbg, ubg)
         elapsed = time.perf_counter() - started

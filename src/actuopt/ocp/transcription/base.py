@@ -81,6 +81,40 @@ def solve_in_turn(attempts, x0, p, lbg, ubg):
     return out, stats, iterations, status
 
 
+# The derivative functions an Ipopt instance generates from its NLP, by option name.
+DERIVATIVES = (("hess_lag", "nlp_hess_l"), ("jac_g", "nlp_jac_g"), ("grad_f", "nlp_grad_f"))
+
+
+class SolverPair:
+    """The cold and the warm Ipopt instance of one NLP, each built where its turn first
+    comes (a program that only starts cold never builds the warm one).
+
+    The second built takes the first's derivative functions (the Lagrangian's Hessian,
+    the constraints' Jacobian, the objective's gradient) instead of generating them
+    again: they are the same functions, so the iterates are the same, and generating
+    them was most of a build (4.3 s of the half-robot's 6.8 s per instance;
+    bench/HISTORY.md). ``warm`` None: warm starts off, the warm instance is the cold one.
+    """
+
+    def __init__(self, name: str, nlp: dict, plugin: dict, cold: dict, warm: dict | None):
+        self._name, self._nlp, self._plugin = name, nlp, plugin
+        self._options = {"cold": cold, "warm": warm if warm is not None else cold}
+        self.warm_starts = warm is not None
+        self._built = {}
+
+    def get(self, kind: str) -> ca.Function:
+        """The ``"cold"`` or ``"warm"`` instance, built on first use."""
+        kind = kind if self.warm_starts else "cold"
+        if kind not in self._built:
+            options = dict(self._plugin, ipopt=self._options[kind])
+            for other in self._built.values():
+                generated = other.get_function()
+                options.update({option: other.get_function(name)
+                                for option, name in DERIVATIVES if name in generated})
+            self._built[kind] = ca.nlpsol(f"{self._name}{kind}", "ipopt", self._nlp, options)
+        return self._built[kind]
+
+
 class Transcription(ABC):
     """A direct transcription of a :class:`JumpTask` into one parametric NLP.
 
@@ -265,7 +299,8 @@ class Transcription(ABC):
         return [guess.states, guess.controls] + ([guess.stance_time] if self.task.free_time else [])
 
     def _build_solvers(self):
-        """Two Ipopt instances over the same functions: cold starts, and warm starts.
+        """Two Ipopt instances over the same functions (:class:`SolverPair`): cold
+        starts, and warm starts.
 
         A warm start (a neighbour's solution and multipliers) begins near the optimum,
         so it starts with a small barrier parameter (``solver.warm_start_barrier``) and
@@ -292,10 +327,8 @@ class Transcription(ABC):
         warm = dict(ipopt, warm_start_init_point="yes", mu_init=options.warm_start_barrier,
                     warm_start_bound_push=1e-5, warm_start_slack_bound_push=1e-5,
                     warm_start_mult_bound_push=1e-5)
-        self._cold = ca.nlpsol("cold", "ipopt", nlp, dict(plugin, ipopt={
-            **ipopt, **self.cold_options}))
-        self._warm = ca.nlpsol("warm", "ipopt", nlp, dict(plugin, ipopt=warm)) \
-            if options.warm_start else self._cold
+        self._solvers = SolverPair("", nlp, plugin, {**ipopt, **self.cold_options},
+                                   warm if options.warm_start else None)
         variables = self.decision_variables()
         self._pack = ca.Function("pack", variables, [opti.x])
         self._bounds = ca.Function("bounds", [opti.p], [opti.lbg, opti.ubg])
@@ -314,9 +347,9 @@ class Transcription(ABC):
         lbg, ubg = (np.asarray(b).ravel() for b in self._bounds(p))
         x0 = np.asarray(self._pack(*self.initial_values(guess, p))).ravel()
         started = time.perf_counter()
-        warm = guess.multipliers is not None and self._warm is not self._cold
-        attempts = [(self._warm, guess.multipliers)] if warm else []
-        attempts.append((self._cold, np.zeros(self.ng)))
+        warm = guess.multipliers is not None and self._solvers.warm_starts
+        attempts = [(lambda: self._solvers.get("warm"), guess.multipliers)] if warm else []
+        attempts.append((lambda: self._solvers.get("cold"), np.zeros(self.ng)))
         out, stats, iterations, status = solve_in_turn(attempts, x0, p, lbg, ubg)
         elapsed = time.perf_counter() - started
         if not stats:
