@@ -16,9 +16,9 @@ run: $(STAMP)
 	$(BIN)/actuopt run --out actuopt-out
 
 # The tests run on every core (pytest-xdist; a module's tests on one worker, so that its
-# fixtures are built once); those that start a Dask cluster or a browser run after them,
-# one at a time.
-SERIAL := dask or browser
+# fixtures are built once, the browser's tests with the sweeps they open); those that
+# start a Dask cluster run after them, one at a time.
+SERIAL := dask
 PARALLEL := -n auto --dist loadscope
 
 test: $(STAMP)
@@ -26,7 +26,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q -m "$(SERIAL)"
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q $(PARALLEL) -m "not slow and not process and not ($(SERIAL))"
+	$(BIN)/python -m pytest -q $(PARALLEL) -m "not slow and not process and not dask and not browser"
 
 clean:
 	rm -rf $(VENV) actuopt-out .pytest_cache
