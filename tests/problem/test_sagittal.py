@@ -19,6 +19,15 @@ from actuopt.ocp.transcription.base import Guess
 START = {kind: f'solver.starts=["{kind}"]' for kind in ("extension", "countermovement")}
 
 
+def stored_start(name: str) -> Guess:
+    """A plan stored in tests/data (states, controls, stance time, the program's extra
+    variables), as a start without multipliers: only a starting point."""
+    stored = np.load(Path(__file__).parents[1] / "data" / name)
+    return Guess(stored["states"], stored["controls"], float(stored["stance_time"]),
+                 "stored", None, {key[len("extra_"):]: stored[key] for key in stored.files
+                                  if key.startswith("extra_")})
+
+
 def forces(result):
     """Each foot's (Fx, Fz) at the plan's nodes and midpoints."""
     return result.trajectory.foot_force_x, result.trajectory.foot_force_z
@@ -164,11 +173,8 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     _, both_at_once = together
     problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
         *overrides, 'task.contact_sequence=[["hind", "front"], ["front"]]']))
-    stored = np.load(Path(__file__).parents[1] / "data" / "sagittal_front_last_5_5.npz")
-    guess = Guess(stored["states"], stored["controls"], float(stored["stance_time"]),
-                  "stored", None, {key[len("extra_"):]: stored[key] for key in stored.files
-                                   if key.startswith("extra_")})
-    run = problem.transcription.solve(problem.parameters(5, 5), guess)
+    run = problem.transcription.solve(problem.parameters(5, 5),
+                                      stored_start("sagittal_front_last_5_5.npz"))
     assert run.usable, run.status
     result = problem.assess(5, 5, [run])
     assert result.check.passed_by, result.check.check_note
@@ -197,3 +203,37 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     assert best.check.passed_by, best.check.check_note
     assert best.height_m == pytest.approx(0.8139, abs=5e-4)
     assert best.height_m > 1.1 * 0.7303
+
+
+@pytest.mark.slow
+def test_lifting_the_hind_foot_first_jumps_furthest():
+    """README: for distance too the hind foot leaves first. This order's optimum
+    (`optimize --hip 4:11 --knee 3:8 --lattice 1`) is (6.19, 5.00) at 1.7705 m, 16%
+    beyond both feet at once's best (1.5267 m). Started from that answer, stored without
+    its multipliers (`tests/data/sagittal_front_last_distance_optimum.npz`), the solve
+    must converge there and pass its check, the hind foot carrying nothing once it has
+    left. Warm in quarter steps to this order's height optimum (5.58, 4.23), the
+    distance falls to 1.7276 m, 2.4% short."""
+    hip, knee = 6.188580391137487, 4.995373807081956
+    problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
+        'task.landing="none"', 'task.goal="distance"', START["countermovement"],
+        'task.contact_sequence=[["hind", "front"], ["front"]]']))
+    run = problem.transcription.solve(problem.parameters(hip, knee),
+                                      stored_start("sagittal_front_last_distance_optimum.npz"))
+    assert run.usable, run.status
+    best = problem.assess(hip, knee, [run])
+    assert best.check.passed_by, best.check.check_note
+    assert best.height_m == pytest.approx(1.7705, abs=5e-4)
+    assert best.height_m > 1.15 * 1.5267
+    first = float(best.planar.phase_times_s.split(";")[0])
+    fx, fz = forces(best)
+    later = best.trajectory.foot_force_t > first + 1e-9
+    weight = 9.81 * best.planar.total_mass_kg
+    assert later.any() and np.abs(np.vstack([fx[0, later], fz[0, later]])).max() < 1e-6 * weight
+    for step in (0.25, 0.5, 0.75, 1.0):
+        run = problem.transcription.solve(problem.parameters(
+            hip + step * (5.579515 - hip), knee + step * (4.225277 - knee)), run.as_guess())
+        assert run.usable, run.status
+    at_height_optimum = problem.assess(5.579515, 4.225277, [run])
+    assert at_height_optimum.check.passed_by, at_height_optimum.check.check_note
+    assert at_height_optimum.height_m == pytest.approx(1.7276, abs=5e-4)
