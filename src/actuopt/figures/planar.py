@@ -16,7 +16,8 @@ from matplotlib import animation  # noqa: E402
 from actuopt.config import Config  # noqa: E402
 from actuopt.figures.style import save_figure  # noqa: E402
 from actuopt.model import GRAVITY  # noqa: E402
-from actuopt.ocp.planar.poses import flight_poses, jump_duration, poses_at  # noqa: E402
+from actuopt.ocp.planar.poses import flight_poses  # noqa: E402
+from actuopt.ocp.planar.poses import jump_poses as outlines_over_jump  # noqa: E402
 
 LEG_COLOURS = ("#c2185b", "#1f77b4")  # hind (or the only leg), front
 FEET_NAMES = ("hind", "front")
@@ -25,8 +26,9 @@ FEET_NAMES = ("hind", "front")
 def jump_poses(result, config: Config, fps: int = 30) -> list[np.ndarray]:
     """Outlines through the stance (the plan's nodes, interpolated at ``fps``) and the
     flight, its last the touchdown."""
-    end = jump_duration(result, config)
-    return poses_at(result, config, [*np.arange(0.0, end, 1.0 / fps), end])
+    _, outlines = outlines_over_jump(result, config,
+                                     lambda end: [*np.arange(0.0, end, 1.0 / fps), end])
+    return outlines
 
 
 def _draw(ax, pose: np.ndarray, legs: int, alpha: float = 1.0):

@@ -175,10 +175,10 @@ def design_rows(result, joints: int, samples: int = SAMPLES) -> np.ndarray:
 def design_pose_rows(result, config, samples: int = POSE_SAMPLES) -> np.ndarray:
     """One planar design's outline as an array (rows, samples), in ``pose_rows`` order:
     at ``samples`` times evenly from the start to the touchdown."""
-    from actuopt.ocp.planar.poses import jump_duration, poses_at
+    from actuopt.ocp.planar.poses import jump_poses
 
-    times = np.linspace(0.0, jump_duration(result, config), samples)
-    poses = np.stack(poses_at(result, config, times))  # (samples, 2, points)
+    times, outlines = jump_poses(result, config, lambda end: np.linspace(0.0, end, samples))
+    poses = np.stack(outlines)  # (samples, 2, points)
     return np.vstack([times, poses[:, 0].T, poses[:, 1].T])
 
 

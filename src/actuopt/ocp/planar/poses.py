@@ -36,32 +36,38 @@ def _takeoff(result):
     return q, qd
 
 
+def _held_flight(result, config):
+    """The flight's model, its parameters and takeoff state, and its duration."""
+    task, mp = _task_and_parameters(result, config)
+    q, qd = _takeoff(result)
+    return task, mp, q, qd, flight_duration(task.model, q, qd, mp)
+
+
+def _flight_outlines(flight, times) -> list[np.ndarray]:
+    task, mp, q, qd, _ = flight
+    return [_ordered(np.asarray(task.model.points(held_flight(task.model, q, qd, mp, s)[0],
+                                                   mp)), task.legs) for s in times]
+
+
 def flight_poses(result, config, times) -> tuple[list[np.ndarray], float]:
     """The outline (2 x points, as ``trajectory.outline_x/z``) at each flight time in
     ``times`` [s after takeoff], and the flight's duration (the CoM back at its takeoff
     height; 0 without an upward takeoff)."""
-    task, mp = _task_and_parameters(result, config)
-    q, qd = _takeoff(result)
-    poses = [_ordered(np.asarray(task.model.points(held_flight(task.model, q, qd, mp, s)[0],
-                                                    mp)), task.legs) for s in times]
-    return poses, flight_duration(task.model, q, qd, mp)
+    flight = _held_flight(result, config)
+    return _flight_outlines(flight, times), flight[-1]
 
 
-def poses_at(result, config, times) -> list[np.ndarray]:
-    """The outline at each time of ``times`` [s from the start]: the plan's stance
-    (interpolated between its nodes) up to its takeoff, then the flight."""
+def jump_poses(result, config, times_to) -> tuple[np.ndarray, list[np.ndarray]]:
+    """The outline from the start to the touchdown: at the times ``times_to(end)`` [s from
+    the start] gives for the jump's end ``end`` (the stance's and the flight's time
+    together), the plan's stance (interpolated between its nodes) up to its takeoff,
+    then the flight. Returns those times and the outlines."""
     t = result.trajectory
     nodes = np.asarray(t.t)
-    times = np.asarray(times, float)
+    flight = _held_flight(result, config)
+    times = np.asarray(times_to(float(nodes[-1]) + flight[-1]), float)
     stance = times <= nodes[-1]
     xs, zs = np.atleast_2d(t.outline_x), np.atleast_2d(t.outline_z)
     poses = [np.vstack([[np.interp(s, nodes, row) for row in xs],
                         [np.interp(s, nodes, row) for row in zs]]) for s in times[stance]]
-    flight, _ = flight_poses(result, config, times[~stance] - nodes[-1])
-    return poses + flight
-
-
-def jump_duration(result, config) -> float:
-    """The stance's and the flight's time together [s]."""
-    _, duration = flight_poses(result, config, [])
-    return float(np.asarray(result.trajectory.t)[-1]) + duration
+    return times, poses + _flight_outlines(flight, times[~stance] - nodes[-1])
