@@ -6,10 +6,13 @@ STAMP := $(VENV)/.installed
 
 .PHONY: run test test-fast clean
 
+# --no-compile: Python compiles a module when it is first imported, so installing skips
+# byte-compiling every installed file, most never imported (40 s against 12 s here, with
+# the wheels cached; bench/HISTORY.md).
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
+	$(BIN)/pip install --quiet --no-compile -e '.[test]'
 	touch $(STAMP)
 
 run: $(STAMP)

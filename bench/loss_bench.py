@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from actuopt.problem import jump as problem
+from actuopt.ocp.transcription import base as transcription_base
 from actuopt.config import load_config
 from actuopt.config import parse_range
 from actuopt.sweep import run_sweep
@@ -24,7 +24,7 @@ LOSSES = ["gearbox.efficiency=0.9", "gearbox.backdrive_efficiency=0.85",
 
 
 def timed_sweep(preset, overrides, hips, knees, workers) -> dict:
-    problem._PROGRAMS.clear()  # each sweep builds its own program, as in a fresh process
+    transcription_base.PROGRAMS.clear()  # each sweep builds its own program, as in a fresh process
     config = load_config(preset, overrides=overrides)
     started, cpu_started = time.perf_counter(), time.process_time()
     result = run_sweep(config, hips, knees, workers=workers)

@@ -23,7 +23,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # bench/: the loss bench's losses
 from loss_bench import LOSSES  # noqa: E402
 
-from actuopt.problem import jump as problem
+from actuopt.ocp.transcription import base as transcription_base
 from actuopt.config import load_config
 from actuopt.problem.jump import JumpProblem
 from actuopt.ocp.transcription.guess import initial_guess
@@ -57,7 +57,7 @@ def profile(name, config, hip, knee, extra, folder):
     import casadi as ca
     import numpy as np
 
-    problem._PROGRAMS.clear()
+    transcription_base.PROGRAMS.clear()
     jump = JumpProblem(config)
     tr, p = jump.transcription, jump.parameters(hip, knee)
     nlp = {"x": tr.opti.x, "p": tr.opti.p, "f": tr.opti.f, "g": tr.opti.g}

@@ -5,7 +5,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from actuopt.problem import jump as problem
+from actuopt.ocp import programs
+from actuopt.ocp.transcription import base as transcription_base
 from actuopt.config import load_config
 from actuopt.model.gearbox import (
     friction_torque,
@@ -63,7 +64,7 @@ def test_lossless_program_reads_no_loss_parameter():
     indices = [TASK_PARAMETERS.index(name) for name in LOSS_PARAMETERS]
 
     def read(overrides):
-        opti = problem.transcription_for(load_config("mini-cheetah-1dof", overrides=overrides)).opti
+        opti = programs.transcription_for(load_config("mini-cheetah-1dof", overrides=overrides)).opti
         program = ca.Function("program", [opti.x, opti.p], [ca.vertcat(opti.f, opti.g)])
         depends = program.which_depends("i1", ["o0"], 1, False)  # per parameter
         return {i for i in indices if depends[i]}
@@ -77,7 +78,7 @@ def test_lossless_program_reads_no_loss_parameter():
 def test_explicit_ideal_gearbox_gives_identical_heights(preset, monkeypatch):
     results = []
     for overrides in (SMALL_1DOF, SMALL_1DOF + IDEAL):
-        monkeypatch.setattr(problem, "_PROGRAMS", {})  # build each program afresh
+        monkeypatch.setattr(transcription_base, "PROGRAMS", {})  # build each program afresh
         results.append(JumpProblem(load_config(preset, overrides=overrides)).solve(10.0))
     absent, ideal = results
     assert absent.height_m == ideal.height_m

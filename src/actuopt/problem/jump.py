@@ -18,8 +18,9 @@ from actuopt.model import GRAVITY
 
 from actuopt.check.resimulate import resimulate
 from actuopt.config import Config
-from actuopt.ocp.planar import build_transcription, task_for
-from actuopt.ocp.transcription import TRANSCRIPTIONS, Guess, RawSolution, Transcription
+from actuopt.ocp.planar import task_for
+from actuopt.ocp.programs import transcription_for
+from actuopt.ocp.transcription import Guess, RawSolution
 from actuopt.ocp.transcription.guess import initial_guess
 from actuopt.problem.flags import with_design_flags
 from actuopt.problem.refine import (diagnose_design, refined_here, refinement_config,
@@ -28,27 +29,11 @@ from actuopt.problem.trajectory import trajectory
 from actuopt.result import (Check, Electrical, Energy, Flag, JumpResult, Landing, Simulator,
                             StartOutcome)
 
-_PROGRAMS: dict[tuple, Transcription] = {}
 # A design solved alone is also continued from designs this many times its ratios, each
 # solved cold and stepped to it through the design half way: a design whose own cold
 # starts are held in a poor basin (a push too short to crouch) gets the basin its
 # neighbours reach, as a sweep's continuation gives it.
 NEIGHBOUR_FACTORS = (0.8, 1.25)
-
-
-def transcription_for(config: Config) -> Transcription:
-    """The built program for this configuration's structure, built once per process.
-
-    Every number (gear ratios, masses, motor data, limits) is a parameter, so configs
-    that differ only in numbers share one program.
-    """
-    task = task_for(config)
-    key = task.structure()
-    if key not in _PROGRAMS:
-        build = (build_transcription if config.leg.base == "planar"
-                 else TRANSCRIPTIONS[config.task.transcription])
-        _PROGRAMS[key] = build(task, config.task.intervals)
-    return _PROGRAMS[key]
 
 
 def start_spread(heights: dict, height: float) -> float:

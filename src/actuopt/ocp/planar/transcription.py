@@ -22,7 +22,7 @@ import numpy as np
 
 from actuopt.config.planar import LEG_NAMES
 from actuopt.ocp.planar.task import Phase, PlanarTask
-from actuopt.ocp.transcription.base import Guess, RawSolution, Transcription
+from actuopt.ocp.transcription.base import Guess, RawSolution, Transcription, built_once
 
 
 # The rate [1/s] at which a sticking foot's drift from its place decays (critically
@@ -368,13 +368,14 @@ class PlanarTranscription(Transcription):
             cost=both.cost)
 
     def simultaneous(self) -> "PlanarTranscription":
-        """The program of the same task with both feet leaving together (built once)."""
+        """The program of the same task with both feet leaving together (the process's own,
+        :func:`~actuopt.ocp.transcription.base.built_once`)."""
         if getattr(self, "_simultaneous", None) is None:
             config = self.task.config
             names = tuple(LEG_NAMES[self.task.legs])
             task = config.task.model_copy(update={"contact_sequence": (names,)})
-            self._simultaneous = PlanarTranscription(
-                PlanarTask(config.model_copy(update={"task": task})))
+            both = PlanarTask(config.model_copy(update={"task": task}))
+            self._simultaneous = built_once(both, lambda: PlanarTranscription(both))
         return self._simultaneous
 
     def initial_guess(self, kind: str, parameters) -> Guess:

@@ -85,6 +85,22 @@ def solve_in_turn(attempts, x0, p, lbg, ubg):
 DERIVATIVES = (("hess_lag", "nlp_hess_l"), ("jac_g", "nlp_jac_g"), ("grad_f", "nlp_grad_f"))
 
 
+# Each program structure's built program, once per process: every number (gear ratios,
+# masses, motor data, limits) is a parameter, so configurations that differ only in
+# numbers share one program, whoever asks for it (a design's problem, or the takeoff of
+# both feet that a staggered takeoff starts from).
+PROGRAMS: dict[tuple, "Transcription"] = {}
+
+
+def built_once(task, build) -> "Transcription":
+    """The program of ``task``'s structure (``task.structure()``), ``build()`` the first
+    time it is asked for."""
+    key = task.structure()
+    if key not in PROGRAMS:
+        PROGRAMS[key] = build()
+    return PROGRAMS[key]
+
+
 class SolverPair:
     """The cold and the warm Ipopt instance of one NLP, each built where its turn first
     comes (a program that only starts cold never builds the warm one).
