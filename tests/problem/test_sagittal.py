@@ -237,3 +237,43 @@ def test_lifting_the_hind_foot_first_jumps_furthest():
     at_height_optimum = problem.assess(5.579515, 4.225277, [run])
     assert at_height_optimum.check.passed_by, at_height_optimum.check.check_note
     assert at_height_optimum.height_m == pytest.approx(1.7276, abs=5e-4)
+
+
+@pytest.mark.slow
+def test_a_ratio_of_the_half_robot_moves_both_legs_in_optimize(together):
+    """Unless `leg.front_ratios` is set, the hip ratio is both legs' hip ratio (the knee's
+    likewise), so `optimize` frees both legs' entries with one variable: the freed
+    program's answer on its bounds is the fixed program's there (to 1e-9), and its
+    bounds' multipliers are the gradient from the fixed program's multipliers (the
+    envelope theorem, summed over both legs' entries of the task's own parameter order).
+    Before, the front leg stayed at the start's ratios and the gradient was read at the
+    rail's parameter indices (-0.009 and -11.2 m per unit ratio at (5, 5)). The
+    finite differences agree to 25%: the optimal value bends on this scale (its slope at
+    (5, 5) moves by 15% from a step of 0.01 to one of 0.0005)."""
+    from actuopt.optimize.design import design_spec
+    from actuopt.optimize.program import free_program
+    from actuopt.optimize.sensitivity import objective_gradient
+
+    config, result = together
+    problem = JumpProblem(config)
+    program = free_program(problem.transcription, design_spec(config, ()).free)
+    free = program.solve(problem.parameters(5.0, 5.0), np.array([4.8, 4.8]),
+                         np.array([5.3, 5.3]), np.array([5.0, 5.0]),
+                         result.solution.as_guess())
+    assert free.raw.success
+    assert free.values == pytest.approx([5.3, 4.8], abs=1e-6)  # up the hip, down the knee
+    found = [float(v) for v in free.values]
+    fixed = problem.warm_solve(*found, free.raw)
+    assert fixed.objective == pytest.approx(free.raw.objective, rel=1e-9)
+    gradient = objective_gradient(problem, fixed, found)
+    assert gradient[0] > 1e-3 and gradient[1] < -1e-2
+    assert list(free.bound_multipliers) == pytest.approx(gradient, rel=1e-4)
+    step = 0.01
+    slopes = []
+    for axis in range(2):
+        up, down = ([5.0 + s * step * (axis == 0), 5.0 + s * step * (axis == 1)]
+                    for s in (1, -1))
+        slopes.append((problem.warm_solve(*up, result.solution).objective
+                       - problem.warm_solve(*down, result.solution).objective) / (2 * step))
+    assert objective_gradient(problem, result.solution, [5.0, 5.0]) == pytest.approx(
+        slopes, rel=0.25)

@@ -57,6 +57,11 @@ class JumpTask:
     def convention(self) -> str:
         return self.config.leg.convention
 
+    def ratio_entries(self) -> tuple[tuple[str, ...], ...]:
+        """The parameter entries each of the design's gear ratios sets (the hip's, then
+        the knee's): what moving that ratio moves."""
+        return (("hip_ratio",),) if self.dof == 1 else (("hip_ratio",), ("knee_ratio",))
+
     @property
     def knots(self) -> tuple[int, ...]:
         """Knots per joint of the ratio profiles (empty: a constant ratio per joint)."""

@@ -3,10 +3,11 @@ design variables of ``--design``."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from actuopt.config import Config
 from actuopt.errors import ActuoptError
+from actuopt.ocp.planar import task_for
 
 # --design keys and the parameter entries they free. ``leg.leg_length`` frees the thigh
 # and shank lengths with their sum (the total leg length) fixed.
@@ -27,7 +28,8 @@ LENGTH_FACTOR_BOUNDS = (0.5, 1.5)
 class DesignSpec:
     """The free variables: first the ratios, then the design variables (``names``),
     each setting the parameter entries in ``free``; ``total``: indices of the variables
-    whose sum stays fixed; ``bounds``: the design variables' bounds."""
+    whose sum stays fixed; ``bounds``: the design variables' bounds; ``ratio_entries``:
+    the entries each ratio sets (the task's :meth:`ratio_entries`)."""
 
     dof: int
     names: tuple[str, ...] = ()
@@ -35,6 +37,7 @@ class DesignSpec:
     bounds: tuple[tuple[float, float], ...] = ()
     initial: tuple[float, ...] = ()
     fixed_total: bool = False
+    ratio_entries: tuple[tuple[str, ...], ...] = ()
 
     @property
     def empty(self) -> bool:
@@ -42,8 +45,7 @@ class DesignSpec:
 
     @property
     def free(self) -> tuple[tuple[str, ...], ...]:
-        ratios = (("hip_ratio",),) if self.dof == 1 else (("hip_ratio",), ("knee_ratio",))
-        return ratios + self.free_lengths
+        return self.ratio_entries + self.free_lengths
 
     @property
     def total(self) -> tuple[int, ...]:
@@ -61,6 +63,11 @@ class DesignSpec:
 
 def design_spec(config: Config, keys) -> DesignSpec:
     """The free variables of ``--design KEY,...`` (a list of keys or one comma string)."""
+    return replace(_design_spec(config, keys),
+                   ratio_entries=task_for(config).ratio_entries())
+
+
+def _design_spec(config: Config, keys) -> DesignSpec:
     if isinstance(keys, str):
         keys = [k for k in keys.split(",") if k.strip()]
     keys = tuple(k.strip() for k in keys)

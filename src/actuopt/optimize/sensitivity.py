@@ -14,7 +14,6 @@ import numpy as np
 
 from actuopt.optimize.program import parameter_gradient
 from actuopt.problem import JumpProblem
-from actuopt.ocp.parameters import INDEX
 from actuopt.ocp.transcription import RawSolution
 
 REGION_DROP = 0.01  # the 1% region: designs within this share of the optimal height
@@ -134,12 +133,15 @@ def objective_gradient(problem: JumpProblem, raw: RawSolution, ratios) -> list[f
 
     The objective is what the program maximizes: the height minus the prices on the
     stance time and the torque rate (zero when those are off); the program minimizes its
-    negative, hence the sign.
+    negative, hence the sign. A ratio that sets several entries (the half-robot's hind
+    and front legs) moves them all: its derivative is their sum.
     """
     p = problem.parameters(*ratios) if len(ratios) == 2 else problem.parameters(ratios[0])
     grad = parameter_gradient(problem.transcription, raw, p)
-    names = ("hip_ratio", "knee_ratio")[: len(ratios)]
-    return [float(-grad[INDEX[n]]) for n in names]
+    task = problem.task
+    index = {name: i for i, name in enumerate(task.parameter_names)}  # the task's own order
+    return [float(-sum(grad[index[name]] for name in entries))
+            for entries in task.ratio_entries()[: len(ratios)]]
 
 
 def step_for(ratio: float) -> float:

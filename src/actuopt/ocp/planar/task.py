@@ -62,6 +62,14 @@ class PlanarTask:
     def legs(self) -> int:
         return self.config.leg.legs
 
+    def ratio_entries(self) -> tuple[tuple[str, ...], ...]:
+        """The parameter entries each of the design's gear ratios sets (the hip's, then
+        the knee's). The half-robot's front leg has ratio entries of its own: they are
+        the design's too unless ``leg.front_ratios`` sets them."""
+        if self.legs == 2 and self.config.leg.front_ratios is None:
+            return (("hip_ratio", "front_hip_ratio"), ("knee_ratio", "front_knee_ratio"))
+        return (("hip_ratio",), ("knee_ratio",))
+
     @property
     def convention(self) -> str:
         return "physical"
