@@ -21,11 +21,13 @@ START = {kind: f'solver.starts=["{kind}"]' for kind in ("extension", "countermov
 
 def stored_start(name: str) -> Guess:
     """A plan stored in tests/data (states, controls, stance time, the program's extra
-    variables), as a start without multipliers: only a starting point."""
+    variables), as a start: without multipliers only a starting point, with them (where
+    stored) a warm start from that solution."""
     stored = np.load(Path(__file__).parents[1] / "data" / name)
+    multipliers = stored["multipliers"] if "multipliers" in stored.files else None
     return Guess(stored["states"], stored["controls"], float(stored["stance_time"]),
-                 "stored", None, {key[len("extra_"):]: stored[key] for key in stored.files
-                                  if key.startswith("extra_")})
+                 "stored", multipliers, {key[len("extra_"):]: stored[key]
+                                         for key in stored.files if key.startswith("extra_")})
 
 
 def forces(result):
@@ -124,23 +126,23 @@ def test_the_readme_answer_of_the_half_robot():
 
 @pytest.mark.slow
 def test_the_readme_distance_answer_of_the_half_robot():
-    """README: the half-robot jumps furthest forward at `optimize`'s (7.36, 5.12),
+    """README: the half-robot jumps furthest forward at `optimize`'s (7.72, 5.09),
     1.5267 m; its height's optimum (5.63, 4.07) goes 5.6% shorter, and the distance's
-    optimum jumps 4.8% below the best height: the two goals want different ratios."""
+    optimum jumps 5.0% below the best height: the two goals want different ratios."""
     def problem(*overrides):
         return JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
             'task.landing="none"', *overrides]))
 
-    best = problem('task.goal="distance"', START["extension"]).solve(7.358677, 5.123754)
+    best = problem('task.goal="distance"', START["extension"]).solve(7.723858, 5.087577)
     assert best.check.passed_by, best.check.check_note
     assert best.height_m == pytest.approx(1.5267, abs=5e-4)
     at_height_optimum = problem('task.goal="distance"', START["countermovement"]).solve(
         5.628115, 4.067336)
     assert at_height_optimum.check.passed_by
     assert at_height_optimum.height_m == pytest.approx(1.4412, abs=5e-4)
-    at_distance_optimum = problem(START["countermovement"]).solve(7.358677, 5.123754)
+    at_distance_optimum = problem(START["countermovement"]).solve(7.723858, 5.087577)
     assert at_distance_optimum.check.passed_by
-    assert at_distance_optimum.height_m == pytest.approx(0.6949, abs=5e-4)
+    assert at_distance_optimum.height_m == pytest.approx(0.6936, abs=5e-4)
 
 
 @pytest.mark.slow
@@ -168,7 +170,8 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     it has left. `"auto"` reaches it from the takeoff of both feet at once (about 1300
     iterations); here the solve starts from that answer, stored without its multipliers
     (`tests/data/sagittal_front_last_5_5.npz`), and must converge, pass the check and
-    beat the simultaneous takeoff solved here; so must this order's optimum."""
+    beat the simultaneous takeoff solved here; so must this order's optimum (its plan
+    stored with its multipliers, `sagittal_front_last_height_optimum.npz`)."""
     overrides = ['task.landing="none"', 'solver.starts=["countermovement"]']
     _, both_at_once = together
     problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
@@ -189,12 +192,12 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     assert np.abs(np.vstack([fx[0, later], fz[0, later]])).max() < 1e-6 * weight
     assert np.all(np.abs(fx[1]) <= 0.4 * fz[1] + 0.01 * weight)
     # README: near this order's optimum (`optimize --hip 3:9 --knee 3:9 --lattice 1`:
-    # 5.58 / 4.23 at 0.8137 m) the height is flat and its branches differ by 0.2%: warm
-    # from (5, 5) in quarter steps towards it, the plan rises to 0.8139 m at (5.43, 4.42),
-    # 11% above both feet at once's optimum (0.7303 m).
+    # 5.62 / 4.29 at 0.8150 m) the height is flat and its branches differ by 0.3%: warm
+    # from (5, 5) in quarter steps towards it, the plan rises to 0.8139 m at (5.47, 4.46),
+    # 11% above both feet at once's optimum (0.7303 m), and 0.8126 m at the optimum.
     heights = []
     for step in (0.25, 0.5, 0.75):
-        hip, knee = 5 + step * 0.579515, 5 - step * 0.774723
+        hip, knee = 5 + step * 0.623167, 5 - step * 0.713803
         run = problem.transcription.solve(problem.parameters(hip, knee), run.as_guess())
         assert run.usable, run.status
         heights.append(run.objective)
@@ -202,6 +205,17 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     best = problem.assess(hip, knee, [run])
     assert best.check.passed_by, best.check.check_note
     assert best.height_m == pytest.approx(0.8139, abs=5e-4)
+    # The optimum itself. Started without multipliers, the solve there drifts to the
+    # branch continuation reaches (0.8126 m); from its plan and multipliers stored
+    # (`sagittal_front_last_height_optimum.npz`), it must stay on optimize's branch: a
+    # solution of this program at that design, which passes its check.
+    hip, knee = 5.623167210238298, 4.286197093047559
+    run = problem.transcription.solve(problem.parameters(hip, knee),
+                                      stored_start("sagittal_front_last_height_optimum.npz"))
+    assert run.usable, run.status
+    optimum = problem.assess(hip, knee, [run])
+    assert optimum.check.passed_by, optimum.check.check_note
+    assert optimum.height_m == pytest.approx(0.8150, abs=5e-4)
     assert best.height_m > 1.1 * 0.7303
 
 
@@ -212,8 +226,8 @@ def test_lifting_the_hind_foot_first_jumps_furthest():
     beyond both feet at once's best (1.5267 m). Started from that answer, stored without
     its multipliers (`tests/data/sagittal_front_last_distance_optimum.npz`), the solve
     must converge there and pass its check, the hind foot carrying nothing once it has
-    left. Warm in quarter steps to this order's height optimum (5.58, 4.23), the
-    distance falls to 1.7276 m, 2.4% short."""
+    left. Warm in quarter steps to this order's height optimum (5.62, 4.29), the
+    distance falls to 1.7336 m, 2.1% short."""
     hip, knee = 6.188580391137487, 4.995373807081956
     problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
         'task.landing="none"', 'task.goal="distance"', START["countermovement"],
@@ -232,11 +246,11 @@ def test_lifting_the_hind_foot_first_jumps_furthest():
     assert later.any() and np.abs(np.vstack([fx[0, later], fz[0, later]])).max() < 1e-6 * weight
     for step in (0.25, 0.5, 0.75, 1.0):
         run = problem.transcription.solve(problem.parameters(
-            hip + step * (5.579515 - hip), knee + step * (4.225277 - knee)), run.as_guess())
+            hip + step * (5.623167 - hip), knee + step * (4.286197 - knee)), run.as_guess())
         assert run.usable, run.status
-    at_height_optimum = problem.assess(5.579515, 4.225277, [run])
+    at_height_optimum = problem.assess(5.623167, 4.286197, [run])
     assert at_height_optimum.check.passed_by, at_height_optimum.check.check_note
-    assert at_height_optimum.height_m == pytest.approx(1.7276, abs=5e-4)
+    assert at_height_optimum.height_m == pytest.approx(1.7336, abs=5e-4)
 
 
 @pytest.mark.slow

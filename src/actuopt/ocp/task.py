@@ -58,9 +58,8 @@ class JumpTask:
         return self.config.leg.convention
 
     def ratio_entries(self) -> tuple[tuple[str, ...], ...]:
-        """The parameter entries each of the design's gear ratios sets (the hip's, then
-        the knee's): what moving that ratio moves."""
-        return (("hip_ratio",),) if self.dof == 1 else (("hip_ratio",), ("knee_ratio",))
+        """The parameter entries each design ratio sets (the hip's, then the knee's)."""
+        return (("hip_ratio",), ("knee_ratio",))[: self.dof]
 
     @property
     def knots(self) -> tuple[int, ...]:
@@ -367,9 +366,8 @@ class JumpTask:
     def landing_slacks(self, x_final, p):
         """The gearbox survives the touchdown (Katz's estimate of the input-gear torque,
         a smooth function of the takeoff pose and speed, within ``impact_torque_share``
-        of the failure torque), and
-        the takeoff speed stays within ``max_takeoff_speed`` (the touchdown speed is the
-        takeoff speed)."""
+        of the failure torque), and the takeoff speed stays within ``max_takeoff_speed``
+        (the touchdown speed is the takeoff speed)."""
         par, landing = self.unpack(p), self.config.landing
         pose = landing.touchdown_pose
         angles = x_final[: self.dof] if pose == "takeoff" else ca.DM(np.radians(pose[: self.dof]))
