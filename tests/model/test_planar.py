@@ -1,6 +1,7 @@
 """The planar floating base's dynamics against a second derivation (recursive
 Newton-Euler in NumPy, ``independent_planar.py``), at random states, both layouts."""
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -28,10 +29,10 @@ def test_mass_matrix_bias_and_feet_agree_with_newton_euler(legs):
         other = NewtonEulerBase(legs, values)
         q, qd = rng.uniform(-2, 2, n), rng.uniform(-5, 5, n)
         assert relative(np.array(model.mass_matrix(q, mp)), other.mass_matrix(q)) < AGREEMENT
-        assert relative(np.ravel(model.bias(q, qd, mp)), other.bias(q, qd)) < AGREEMENT
+        assert relative(np.asarray(model.bias(q, qd, mp)).ravel(), other.bias(q, qd)) < AGREEMENT
         assert relative(np.array(model.foot_jacobian(q, mp)), other.foot_jacobian(q)) < AGREEMENT
-        assert relative(np.ravel(model.foot_bias(q, qd, mp)), other.foot_bias(q, qd)) < AGREEMENT
-        ours = np.ravel(model.momentum(q, qd, mp))
+        assert relative(np.asarray(model.foot_bias(q, qd, mp)).ravel(), other.foot_bias(q, qd)) < AGREEMENT
+        ours = np.asarray(model.momentum(q, qd, mp)).ravel()
         assert relative(ours, other.momentum(q, qd)[0]) < AGREEMENT
 
 
@@ -58,7 +59,8 @@ def test_held_body_on_frictionless_ground_has_the_rails_dynamics():
         qd[1] = -float((model.foot_jacobian(q, mp) @ qd)[1])  # the foot's height held
         accel, force = constrained_dynamics(model, q, qd, torques, mp, (0,), True, (1, 3, 4))
         x = np.concatenate([angles, rates])
-        theirs = np.ravel(rail.acceleration(x, torques, [leg[k] for k in PARAMETERS]))
-        assert relative(np.ravel(accel)[3:], theirs) < AGREEMENT
+        theirs = np.asarray(rail.acceleration(x, torques, [leg[k] for k in PARAMETERS])).ravel()
+        # CasADi expressions of numbers (constrained_dynamics): evaluated to numbers.
+        assert relative(np.asarray(ca.evalf(accel)).ravel()[3:], theirs) < AGREEMENT
         normal = float(rail.ground_force(x, torques, [leg[k] for k in PARAMETERS]))
         assert relative(float(force[0]), normal) < AGREEMENT

@@ -37,10 +37,10 @@ def test_the_feet_impact_keeps_the_conservation_laws(legs):
         out = feet_impact(model, q, qd, mp)
         after = out["rates_after"]
         assert np.abs(np.asarray(model.foot_jacobian(q, mp)) @ after).max() < 1e-9
-        before_m, after_m = (np.ravel(model.momentum(q, v, mp)) for v in (qd, after))
+        before_m, after_m = (np.asarray(model.momentum(q, v, mp)).ravel() for v in (qd, after))
         total = out["impulse"].sum(axis=0)
         assert after_m[:2] - before_m[:2] == pytest.approx(total, abs=1e-9 * max(1, abs(total).max()))
-        com = np.ravel(model.com(q, qd, mp))[:2]
+        com = np.asarray(model.com(q, qd, mp)).ravel()[:2]
         feet = np.asarray(model.points(q, mp))[:, 2::3][:, :legs].T  # each foot's (x, z)
         turned = cross(feet - com, out["impulse"]).sum()  # the impulses' moment about the CoM
         assert after_m[2] - before_m[2] == pytest.approx(turned, abs=1e-9 * max(1.0, abs(turned)))
@@ -57,18 +57,18 @@ def test_the_held_flight_keeps_its_momenta_and_its_parabola():
     q = rng.uniform(-1, 1, model.n_coordinates)
     qd = rng.uniform(-2, 2, model.n_coordinates)
     qd[1] = 3.0 + abs(qd[1])  # upward
-    com = np.ravel(model.com(q, qd, mp))
+    com = np.asarray(model.com(q, qd, mp)).ravel()
     duration = flight_duration(model, q, qd, mp)
     assert duration > 0
-    start = np.ravel(model.momentum(q, qd, mp))
+    start = np.asarray(model.momentum(q, qd, mp)).ravel()
     for s in (0.0, duration / 3, duration):
         pose, rates = held_flight(model, q, qd, mp, s)
         assert np.all(rates[3:] == 0)
-        here = np.ravel(model.com(pose, rates, mp))
+        here = np.asarray(model.com(pose, rates, mp)).ravel()
         assert here[:2] == pytest.approx([com[0] + com[2] * s,
                                           com[1] + com[3] * s - GRAVITY * s**2 / 2], abs=1e-12)
         assert here[2:] == pytest.approx([com[2], com[3] - GRAVITY * s], abs=1e-12)
-        moment = np.ravel(model.momentum(pose, rates, mp))
+        moment = np.asarray(model.momentum(pose, rates, mp)).ravel()
         # The held pose keeps its angular momentum and pitch inertia about the CoM.
         assert moment[3] == pytest.approx(start[3], rel=1e-9)
         assert moment[2] == pytest.approx(start[2], rel=1e-9)
@@ -100,8 +100,8 @@ def test_a_foot_that_cannot_stick_slides_on_its_cone(legs):
                 assert px == pytest.approx(-np.sign(before[foot, 0]) * mu * pz, abs=1e-12)
             else:
                 assert abs(velocity[foot, 0]) < 1e-9
-        change = np.ravel(model.momentum(q, out["rates_after"], mp))[:2] - \
-            np.ravel(model.momentum(q, qd, mp))[:2]
+        change = np.asarray(model.momentum(q, out["rates_after"], mp)).ravel()[:2] - \
+            np.asarray(model.momentum(q, qd, mp)).ravel()[:2]
         assert change == pytest.approx(out["impulse"].sum(axis=0), abs=1e-9)
         lost = kinetic(model, q, qd, mp) - kinetic(model, q, out["rates_after"], mp)
         assert lost == pytest.approx(out["energy_lost"], rel=1e-9, abs=1e-12)
