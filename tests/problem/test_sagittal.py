@@ -30,6 +30,17 @@ def stored_start(name: str) -> Guess:
                                          for key in stored.files if key.startswith("extra_")})
 
 
+def checked_from_store(problem, hip, knee, name: str):
+    """Design ``(hip, knee)`` solved from the plan stored as ``name``
+    (:func:`stored_start`): the run, which must converge, and its result, which must pass
+    its check."""
+    run = problem.transcription.solve(problem.parameters(hip, knee), stored_start(name))
+    assert run.usable, run.status
+    result = problem.assess(hip, knee, [run])
+    assert result.check.passed_by, result.check.check_note
+    return run, result
+
+
 def forces(result):
     """Each foot's (Fx, Fz) at the plan's nodes and midpoints."""
     return result.trajectory.foot_force_x, result.trajectory.foot_force_z
@@ -176,11 +187,7 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     _, both_at_once = together
     problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
         *overrides, 'task.contact_sequence=[["hind", "front"], ["front"]]']))
-    run = problem.transcription.solve(problem.parameters(5, 5),
-                                      stored_start("sagittal_front_last_5_5.npz"))
-    assert run.usable, run.status
-    result = problem.assess(5, 5, [run])
-    assert result.check.passed_by, result.check.check_note
+    run, result = checked_from_store(problem, 5, 5, "sagittal_front_last_5_5.npz")
     assert result.planar.contact_sequence == "hind + front; front"
     first, second = (float(d) for d in result.planar.phase_times_s.split(";"))
     assert second > 0.05
@@ -205,18 +212,14 @@ def test_lifting_the_hind_foot_first_jumps_higher_than_both_at_once(together):
     best = problem.assess(hip, knee, [run])
     assert best.check.passed_by, best.check.check_note
     assert best.height_m == pytest.approx(0.8139, abs=5e-4)
+    assert best.height_m > 1.1 * 0.7303
     # The optimum itself. Started without multipliers, the solve there drifts to the
     # branch continuation reaches (0.8126 m); from its plan and multipliers stored
     # (`sagittal_front_last_height_optimum.npz`), it must stay on optimize's branch: a
     # solution of this program at that design, which passes its check.
-    hip, knee = 5.623167210238298, 4.286197093047559
-    run = problem.transcription.solve(problem.parameters(hip, knee),
-                                      stored_start("sagittal_front_last_height_optimum.npz"))
-    assert run.usable, run.status
-    optimum = problem.assess(hip, knee, [run])
-    assert optimum.check.passed_by, optimum.check.check_note
+    _, optimum = checked_from_store(problem, 5.623167210238298, 4.286197093047559,
+                                    "sagittal_front_last_height_optimum.npz")
     assert optimum.height_m == pytest.approx(0.8150, abs=5e-4)
-    assert best.height_m > 1.1 * 0.7303
 
 
 @pytest.mark.slow
@@ -232,11 +235,8 @@ def test_lifting_the_hind_foot_first_jumps_furthest():
     problem = JumpProblem(load_config("mini-cheetah-sagittal", overrides=[
         'task.landing="none"', 'task.goal="distance"', START["countermovement"],
         'task.contact_sequence=[["hind", "front"], ["front"]]']))
-    run = problem.transcription.solve(problem.parameters(hip, knee),
-                                      stored_start("sagittal_front_last_distance_optimum.npz"))
-    assert run.usable, run.status
-    best = problem.assess(hip, knee, [run])
-    assert best.check.passed_by, best.check.check_note
+    run, best = checked_from_store(problem, hip, knee,
+                                   "sagittal_front_last_distance_optimum.npz")
     assert best.height_m == pytest.approx(1.7705, abs=5e-4)
     assert best.height_m > 1.15 * 1.5267
     first = float(best.planar.phase_times_s.split(";")[0])
