@@ -370,13 +370,11 @@ class PlanarTranscription(Transcription):
     def simultaneous(self) -> "PlanarTranscription":
         """The program of the same task with both feet leaving together (the process's own,
         :func:`~actuopt.ocp.transcription.base.built_once`)."""
-        if getattr(self, "_simultaneous", None) is None:
-            config = self.task.config
-            names = tuple(LEG_NAMES[self.task.legs])
-            task = config.task.model_copy(update={"contact_sequence": (names,)})
-            both = PlanarTask(config.model_copy(update={"task": task}))
-            self._simultaneous = built_once(both, lambda: PlanarTranscription(both))
-        return self._simultaneous
+        config = self.task.config
+        names = tuple(LEG_NAMES[self.task.legs])
+        task = config.task.model_copy(update={"contact_sequence": (names,)})
+        both = PlanarTask(config.model_copy(update={"task": task}))
+        return built_once(both, lambda: PlanarTranscription(both))
 
     def initial_guess(self, kind: str, parameters) -> Guess:
         from actuopt.ocp.planar.guess import planar_guess
